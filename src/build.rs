@@ -7,7 +7,7 @@ use crate::mesh::Mesh;
 use crate::output::csv::{write_joints, write_nodes, WriteStats};
 use crate::output::mcap::write::write_mcap;
 use crate::output::mcap::Compression;
-use crate::output::{write_atomically, write_atomically_with};
+use crate::output::{Inputs, OutputLock, OutputSet};
 use crate::report::{joints, JointRow};
 use std::path::{Path, PathBuf};
 
@@ -65,74 +65,110 @@ pub fn output_dir(input: &Path, out_dir: Option<&Path>) -> PathBuf {
     }
 }
 
-/// Reads `input`, builds the track and writes the requested formats atomically:
-/// `<name>.nodes.csv` and `<name>.joints.csv` for CSV, `<name>.mcap` for MCAP.
+/// Reads `input`, builds the track and writes the requested formats as one
+/// output set: `<name>.nodes.csv` and `<name>.joints.csv` for CSV,
+/// `<name>.mcap` for MCAP.
 ///
-/// Nothing is written unless the whole input is valid; each file appears
-/// whole or not at all.
+/// Nothing is written unless the whole input is valid, and no file is
+/// replaced unless every file of the set was written whole.
 pub fn build(
     input: &Path,
     overrides: &SettingsOverride,
     out_dir: Option<&Path>,
     output: &OutputOptions,
 ) -> Result<BuildOutcome, Error> {
+    check_formats(output)?;
+    let input = read_track(input, overrides)?;
+    build_input(input, out_dir, output)
+}
+
+fn check_formats(output: &OutputOptions) -> Result<(), Error> {
     if output.formats.is_empty() {
         return Err(Error::Usage(
             "no output format: expected csv, mcap or csv,mcap".into(),
         ));
     }
-    let input = read_track(input, overrides)?;
-    build_input(input, out_dir, output)
+    Ok(())
+}
+
+/// The files a build of `input` reads: the file named, and the CSV its points came from.
+pub fn input_files(input: &TrackInput) -> Inputs {
+    Inputs::of([&input.path, &input.points_path])
+}
+
+/// The files a build named `name` writes into `dir` under `output`.
+pub fn output_paths(name: &str, dir: &Path, output: &OutputOptions) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    if output.formats.contains(&Format::Csv) {
+        paths.push(dir.join(format!("{name}.nodes.csv")));
+        paths.push(dir.join(format!("{name}.joints.csv")));
+    }
+    if output.formats.contains(&Format::Mcap) {
+        paths.push(dir.join(format!("{name}.mcap")));
+    }
+    paths
 }
 
 /// Builds an input already read and validated (from a file, or made in memory,
 /// e.g. a segment table fitted to a survey) and writes the requested formats
-/// atomically, as [`build`] does; `out_dir` defaults to the folder of `input.path`.
+/// as one output set, as [`build`] does; `out_dir` defaults to the folder of `input.path`.
 pub fn build_input(
     input: TrackInput,
     out_dir: Option<&Path>,
     output: &OutputOptions,
 ) -> Result<BuildOutcome, Error> {
-    if output.formats.is_empty() {
-        return Err(Error::Usage(
-            "no output format: expected csv, mcap or csv,mcap".into(),
-        ));
+    check_formats(output)?;
+    let lock = OutputLock::acquire(&output_dir(&input.path, out_dir))?;
+    let inputs = input_files(&input);
+    let mut set = OutputSet::new(&lock, &inputs);
+    let mut outcome = stage_build(input, &mut set, output)?;
+    outcome.written = set.commit()?;
+    Ok(outcome)
+}
+
+/// Builds `input` and stages its files in `set` (nothing is renamed into
+/// place until the caller commits the set); `written` is left empty.
+pub fn stage_build(
+    input: TrackInput,
+    set: &mut OutputSet<'_>,
+    output: &OutputOptions,
+) -> Result<BuildOutcome, Error> {
+    check_formats(output)?;
+    let paths = output_paths(&input.name, set.dir(), output);
+    // Refuse a bad output path before the work, not after it.
+    for p in &paths {
+        set.check(p)?;
     }
     let track = Track::new(&input);
     let mesh = Mesh::new(&track, input.settings.spacing);
     let joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
-    let dir = output_dir(&input.path, out_dir);
-    if out_dir.is_some() {
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    }
-    let mut written = Vec::new();
     let mut nodes = None;
+    let mut paths = paths.into_iter();
     if output.formats.contains(&Format::Csv) {
-        let nodes_path = dir.join(format!("{}.nodes.csv", input.name));
-        let joints_path = dir.join(format!("{}.joints.csv", input.name));
-        let mut stats = WriteStats::default();
-        write_atomically(&nodes_path, |w| {
-            stats = write_nodes(&mesh, w)?;
-            Ok(())
+        let (nodes_path, joints_path) = (paths.next(), paths.next());
+        let (nodes_path, joints_path) = (
+            nodes_path.expect("csv paths"),
+            joints_path.expect("csv paths"),
+        );
+        nodes = Some(set.stage(&nodes_path, |w| {
+            write_nodes(&mesh, w).map_err(|e| Error::io(&nodes_path, e))
+        })?);
+        set.stage(&joints_path, |w| {
+            write_joints(&joints, w).map_err(|e| Error::io(&joints_path, e))
         })?;
-        write_atomically(&joints_path, |w| write_joints(&joints, w).map(|_| ()))?;
-        nodes = Some(stats);
-        written.push(nodes_path);
-        written.push(joints_path);
     }
     if output.formats.contains(&Format::Mcap) {
-        let path = dir.join(format!("{}.mcap", input.name));
-        write_atomically_with(&path, |w| {
+        let path = paths.next().expect("mcap path");
+        set.stage(&path, |w| {
             write_mcap(&mesh, &joints, &input, output.compression, &path, w)
         })?;
-        written.push(path);
     }
     Ok(BuildOutcome {
         segments: track.segments.len(),
         length: track.length(),
         node_count: mesh.len(),
         input,
-        written,
+        written: Vec::new(),
         nodes,
         joints,
     })

@@ -33,9 +33,39 @@ impl InputError {
             file: file.to_path_buf(),
             line,
             column,
-            message: message.into(),
+            message: shorten_quotes(&message.into()),
         }
     }
+}
+
+/// Most characters of user text a message quotes.
+pub const EXCERPT_CHARS: usize = 40;
+
+/// `text` as a message quotes it: at most [`EXCERPT_CHARS`] characters, then `…`,
+/// so that a 2 GB field is not printed back whole.
+pub fn excerpt(text: &str) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(EXCERPT_CHARS) {
+        None => text.into(),
+        Some((cut, _)) => format!("{}…", &text[..cut]).into(),
+    }
+}
+
+/// `message` with every `quoted` part cut to an [`excerpt`]: a safety net
+/// for messages that quote what they found.
+fn shorten_quotes(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(1024));
+    for (i, part) in message.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        // Odd parts are inside backticks.
+        if i % 2 == 1 {
+            out.push_str(&excerpt(part));
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
 }
 
 impl fmt::Display for InputError {
@@ -70,6 +100,10 @@ pub enum Error {
     /// An option or combination of options is not usable.
     #[error("{0}")]
     Usage(String),
+    /// Standard output was closed by its reader (`trackprep … | head -1`):
+    /// the run ends quietly, as a pipeline expects.
+    #[error("standard output closed")]
+    ClosedPipe,
 }
 
 impl Error {
@@ -83,6 +117,31 @@ impl Error {
 
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
-        EXIT_ERROR
+        match self {
+            Error::ClosedPipe => EXIT_OK,
+            _ => EXIT_ERROR,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_quote_at_most_an_excerpt() {
+        let long = "x".repeat(10_000);
+        let e = InputError::new(
+            Path::new("t.csv"),
+            2,
+            1,
+            format!("`{long}` is not a number"),
+        );
+        let shown = e.to_string();
+        assert!(shown.len() < 100, "{shown}");
+        assert!(shown.starts_with("t.csv:2:1: `xxxx"), "{shown}");
+        assert!(shown.ends_with("…` is not a number"), "{shown}");
+        let e = InputError::new(Path::new("t.csv"), 2, 1, "`0.15m` is not a number");
+        assert_eq!(e.message, "`0.15m` is not a number");
     }
 }

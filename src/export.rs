@@ -4,10 +4,10 @@
 use crate::error::{Error, InputError};
 use crate::mesh::Node;
 use crate::output::csv::{push_node_row, write_joints, NODE_HEADER};
-use crate::output::mcap::read::{require_nodes_channel, stream};
+use crate::output::mcap::read::{check_contents, stream};
 use crate::output::mcap::records::{joint_from_json, NodeRecord};
 use crate::output::mcap::{JOINTS_TOPIC, NODES_TOPIC};
-use crate::output::{write_atomically, write_atomically_with};
+use crate::output::{Inputs, OutputLock, OutputSet};
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,62 +25,89 @@ struct Batch {
 }
 
 impl Batch {
-    /// Decodes the batch in parallel and returns the CSV rows, or the first bad message.
-    fn to_csv(&self) -> Result<Vec<u8>, String> {
+    /// Decodes the batch in parallel and returns the CSV rows, or the first bad
+    /// message; `last_s` is the s of the node before the batch, and becomes the
+    /// batch's last (node records must come in strictly increasing s).
+    fn to_csv(&self, last_s: &mut Option<f64>) -> Result<Vec<u8>, String> {
         let starts = std::iter::once(0).chain(self.ends.iter().copied());
         let spans: Vec<(usize, usize)> = starts.zip(self.ends.iter().copied()).collect();
-        let parts: Vec<Result<Vec<u8>, String>> = spans
+        type Part = Result<(Vec<u8>, Option<(f64, f64)>), String>;
+        let parts: Vec<Part> = spans
             .par_chunks(1024)
             .enumerate()
             .map(|(k, spans)| {
                 let mut text = Vec::with_capacity(spans.len() * 480);
+                let mut range: Option<(f64, f64)> = None;
                 for (i, &(a, b)) in spans.iter().enumerate() {
-                    let record: NodeRecord =
-                        serde_json::from_slice(&self.data[a..b]).map_err(|e| {
-                            format!(
-                                "node message {}: {e}",
-                                self.first + (k * 1024 + i) as u64 + 1
-                            )
-                        })?;
+                    let number = self.first + (k * 1024 + i) as u64 + 1;
+                    let record: NodeRecord = serde_json::from_slice(&self.data[a..b])
+                        .map_err(|e| format!("node message {number}: {e}"))?;
+                    if let Some((_, prev)) = range {
+                        out_of_order(number, record.s, prev)?;
+                    }
+                    range = Some((range.map_or(record.s, |r| r.0), record.s));
                     push_node_row(&mut text, &Node::from(&record));
                 }
-                Ok(text)
+                Ok((text, range))
             })
             .collect();
         let mut out = Vec::new();
-        for part in parts {
-            out.extend_from_slice(&part?);
+        for (k, part) in parts.into_iter().enumerate() {
+            let (text, range) = part?;
+            if let Some((first, last)) = range {
+                if let Some(prev) = *last_s {
+                    out_of_order(self.first + (k * 1024) as u64 + 1, first, prev)?;
+                }
+                *last_s = Some(last);
+            }
+            out.extend_from_slice(&text);
         }
         Ok(out)
     }
 }
 
+/// An error if node message `number` at `s` does not come after the node at `prev`.
+fn out_of_order(number: u64, s: f64, prev: f64) -> Result<(), String> {
+    if s > prev {
+        Ok(())
+    } else {
+        Err(format!(
+            "node message {number}: s = {s} m does not follow the previous node's s = {prev} m \
+             (node records must be in strictly increasing s: the file is damaged)"
+        ))
+    }
+}
+
 /// Writes `<stem>.nodes.csv` and `<stem>.joints.csv` from the MCAP file `mcap`
 /// (`<stem>` being its file stem, which `build` makes the input's name) into
-/// `out_dir`, by default the MCAP file's folder. Returns the paths written.
+/// `out_dir`, by default the MCAP file's folder, as one output set. Returns the paths written.
 ///
-/// The node file streams while the MCAP file is read; a corrupt or truncated
-/// MCAP file leaves no output behind.
+/// The node file streams while the MCAP file is read; node records must come
+/// in increasing s and both channels must hold as many messages as the file's
+/// metadata says. A corrupt, truncated or incomplete MCAP file leaves no
+/// output behind.
 pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, Error> {
-    let dir = crate::build::output_dir(mcap, out_dir);
-    if out_dir.is_some() {
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    }
+    let lock = OutputLock::acquire(&crate::build::output_dir(mcap, out_dir))?;
+    let inputs = Inputs::of([mcap]);
+    let mut set = OutputSet::new(&lock, &inputs);
     let stem = mcap
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "track".into());
-    let nodes_path = dir.join(format!("{stem}.nodes.csv"));
-    let joints_path = dir.join(format!("{stem}.joints.csv"));
-    let joints = write_atomically_with(&nodes_path, |w| {
+    let nodes_path = set.path(&format!("{stem}.nodes.csv"));
+    let joints_path = set.path(&format!("{stem}.joints.csv"));
+    set.check(&nodes_path)?;
+    set.check(&joints_path)?;
+    let joints = set.stage(&nodes_path, |w| {
         let io = |e: std::io::Error| e.to_string();
         w.write_all(NODE_HEADER.as_bytes())
             .map_err(|e| Error::io(&nodes_path, e))?;
         w.write_all(b"\n").map_err(|e| Error::io(&nodes_path, e))?;
         let mut batch = Batch::default();
         let mut joints = Vec::new();
-        let flush = |batch: &mut Batch, w: &mut crate::output::atomic::TempWriter| {
-            let text = batch.to_csv()?;
+        let mut last_s = None;
+        let mut flush = |batch: &mut Batch, w: &mut crate::output::TempWriter| {
+            let text = batch.to_csv(&mut last_s)?;
             w.write_all(&text).map_err(io)?;
             batch.first += batch.ends.len() as u64;
             batch.data.clear();
@@ -104,9 +131,25 @@ pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, E
             _ => Ok(()),
         })?;
         flush(&mut batch, w).map_err(|m| Error::from(InputError::new(mcap, 0, 0, m)))?;
-        require_nodes_channel(mcap, &summary)?;
+        check_contents(mcap, &summary)?;
         Ok(joints)
     })?;
-    write_atomically(&joints_path, |w| write_joints(&joints, w).map(|_| ()))?;
-    Ok(vec![nodes_path, joints_path])
+    if let Some(w) = joints.windows(2).find(|w| w[1].s <= w[0].s) {
+        return Err(InputError::new(
+            mcap,
+            0,
+            0,
+            format!(
+                "joint at s = {} m follows the joint at s = {} m: joint records must be in increasing s (the file is damaged)",
+                w[1].s, w[0].s
+            ),
+        )
+        .into());
+    }
+    set.stage(&joints_path, |w| {
+        write_joints(&joints, w)
+            .map(|_| ())
+            .map_err(|e| Error::io(&joints_path, e))
+    })?;
+    set.commit()
 }

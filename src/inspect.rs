@@ -1,6 +1,7 @@
 //! `inspect`: what a node file, a joints report or an MCAP file holds.
 
 use crate::error::{Error, InputError};
+use crate::input::file::{open_input, read_line_bounded};
 use crate::output::csv::{csv_kind, CsvKind};
 use crate::output::mcap::read::read_joints;
 use crate::output::number::format_f64;
@@ -14,7 +15,7 @@ use std::path::Path;
 /// the joints; for a node file the node count, the s range and the segments.
 pub fn describe(path: &Path) -> Result<String, Error> {
     let mut magic = [0u8; 8];
-    let mut file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut file = open_input(path)?;
     let n = file.read(&mut magic).map_err(|e| Error::io(path, e))?;
     if n >= 5 && &magic[..5] == b"\x89MCAP" {
         describe_mcap(path)
@@ -65,22 +66,18 @@ fn summary_indented(joints: &[JointRow]) -> String {
 }
 
 fn describe_csv(path: &Path) -> Result<String, Error> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut reader = BufReader::new(file);
-    let mut header = String::new();
-    reader.read_line(&mut header).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::InvalidData {
-            Error::from(InputError::new(
-                path,
-                1,
-                1,
-                "not UTF-8 text: expected a trackprep CSV or MCAP file",
-            ))
-        } else {
-            Error::io(path, e)
-        }
+    let mut reader = BufReader::new(open_input(path)?);
+    let mut line = Vec::new();
+    read_line_bounded(&mut reader, &mut line, path, 1)?;
+    let header = std::str::from_utf8(&line).map_err(|_| {
+        Error::from(InputError::new(
+            path,
+            1,
+            1,
+            "not UTF-8 text: expected a trackprep CSV or MCAP file",
+        ))
     })?;
-    match csv_kind(&header) {
+    match csv_kind(header) {
         Some(CsvKind::Joints) => {
             let joints = crate::diff::read::read_report(path)?.joints;
             Ok(format!(
@@ -101,12 +98,23 @@ fn describe_csv(path: &Path) -> Result<String, Error> {
     }
 }
 
-fn describe_nodes(path: &Path, reader: impl BufRead) -> Result<String, Error> {
+/// Segments listed by name in a node file's description.
+const SEGMENTS_LISTED: usize = 50;
+
+fn describe_nodes(path: &Path, mut reader: impl BufRead) -> Result<String, Error> {
     let (mut count, mut first, mut last) = (0u64, None, None);
     let mut segments: Vec<(usize, String, u64)> = Vec::new();
-    for (i, line) in reader.lines().enumerate() {
-        let line = line.map_err(|e| Error::io(path, e))?;
-        let line_no = i as u64 + 2;
+    let (mut segment_count, mut last_segment) = (0u64, None);
+    let mut buf = Vec::new();
+    let mut line_no = 1u64;
+    loop {
+        line_no += 1;
+        if !read_line_bounded(&mut reader, &mut buf, path, line_no)? {
+            break;
+        }
+        let line = std::str::from_utf8(&buf)
+            .map_err(|_| InputError::new(path, line_no, 1, "not UTF-8 text"))?
+            .trim_end_matches(['\n', '\r']);
         let mut fields = line.split(',');
         let s = fields.next().unwrap_or("");
         let s: f64 = crate::input::csv::parse_number(s)
@@ -130,9 +138,17 @@ fn describe_nodes(path: &Path, reader: impl BufRead) -> Result<String, Error> {
                 )
             }
         };
-        match segments.last_mut() {
-            Some((seg, _, n)) if *seg == segment => *n += 1,
-            _ => segments.push((segment, kind, 1)),
+        // Only the first rows are listed, so only they are kept: memory stays flat.
+        if last_segment != Some(segment) {
+            last_segment = Some(segment);
+            segment_count += 1;
+            if segments.len() < SEGMENTS_LISTED {
+                segments.push((segment, kind, 1));
+            }
+        } else if segment_count as usize <= SEGMENTS_LISTED {
+            if let Some((_, _, n)) = segments.last_mut() {
+                *n += 1;
+            }
         }
         first.get_or_insert(s);
         last = Some(s);
@@ -142,12 +158,16 @@ fn describe_nodes(path: &Path, reader: impl BufRead) -> Result<String, Error> {
     if let (Some(a), Some(b)) = (first, last) {
         let _ = write!(out, ", s from {} to {} m", format_f64(a), format_f64(b));
     }
-    let _ = writeln!(out, ", {} segments", segments.len());
-    for (seg, kind, n) in segments.iter().take(50) {
+    let _ = writeln!(out, ", {segment_count} segments");
+    for (seg, kind, n) in &segments {
         let _ = writeln!(out, "  segment {seg:>4}  {kind:<8} {n:>9} nodes");
     }
-    if segments.len() > 50 {
-        let _ = writeln!(out, "  … {} more segments", segments.len() - 50);
+    if segment_count as usize > SEGMENTS_LISTED {
+        let _ = writeln!(
+            out,
+            "  … {} more segments",
+            segment_count as usize - SEGMENTS_LISTED
+        );
     }
     Ok(out)
 }

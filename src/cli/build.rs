@@ -40,19 +40,20 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
     let outcome = build(&args.input, &overrides, args.out.as_deref(), &output)?;
     if !args.quiet {
         let settings = &outcome.input.settings;
-        println!(
-            "{}: {} segments, {} m, {} nodes at ≤ {} m spacing",
+        let mut text = format!(
+            "{}: {} segments, {} m, {} nodes at ≤ {} m spacing\n",
             outcome.input.name,
             outcome.segments,
             crate::output::number::format_f64(outcome.length),
             outcome.node_count,
-            settings.spacing
+            crate::output::number::format_f64(settings.spacing)
         );
         for path in &outcome.written {
-            println!("wrote {}", path.display());
+            text.push_str(&format!("wrote {}\n", path.display()));
         }
-        println!();
-        print!("{}", summary(&outcome.joints));
+        text.push('\n');
+        text.push_str(&summary(&outcome.joints));
+        super::print_out(text)?;
     }
     Ok(ExitCode::SUCCESS)
 }

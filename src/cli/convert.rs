@@ -22,11 +22,13 @@ file's, then si (s, curvature|degree|radius, superelevation, [theta|grade]), met
 (chainage km+m, radius m, cant mm, [gradient ‰]) or us (station 100 ft+ft, degree chord, \
 superelevation in, [grade %]). A .toml file is a trackprep track file.
 
-Files whose outputs are all at least as new as the file (and the mapping file) are \
-skipped unless --force.
+Files whose outputs are all at least as new as the file (and the mapping file) and were \
+converted from this very file are skipped unless --force. A file's outputs are written as \
+one set (all or none); no output may replace a file the batch reads.
 
 Exit codes: 0 every file converted or up to date, 1 some files failed (each is listed with \
-file:line:column and its error), 2 usage error (bad option, no files, unreadable mapping file).
+file:line:column and its error), 2 usage error (bad option, no files, unreadable mapping file, \
+an output that would replace an input).
 
 See docs/convert.md.")]
 pub struct ConvertArgs {
@@ -42,7 +44,7 @@ pub struct ConvertArgs {
     /// Every CSV file is sampled geometry (one row per measurement), fitted to a segment table.
     #[arg(long)]
     pub sampled: bool,
-    /// Files converted at once [default: one per core].
+    /// Files converted at once [default: one per core; at most 4 per core].
     #[arg(long, short, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
     /// Convert files even when their outputs are up to date.
@@ -116,7 +118,7 @@ pub fn run(args: &ConvertArgs) -> Result<ExitCode, crate::Error> {
         Progress::Lines
     };
     let results = batch::run(&files, &options, progress)?;
-    print!("{}", batch::summary(&results, options.worst));
+    let mut text = batch::summary(&results, options.worst);
     for r in &results {
         if let Status::Converted(c) = &r.status {
             if let Some(fit) = &c.fit {
@@ -133,29 +135,30 @@ pub fn run(args: &ConvertArgs) -> Result<ExitCode, crate::Error> {
                         )
                     })
                     .collect();
-                println!(
-                    "{}: fit of {} samples: {}",
+                text.push_str(&format!(
+                    "{}: fit of {} samples: {}\n",
                     r.path.display(),
                     fit.samples,
                     parts.join(", ")
-                );
+                ));
             }
         }
     }
     let failed: Vec<_> = results.iter().filter(|r| r.failed()).collect();
     for r in &failed {
         if let Status::Failed(e) = &r.status {
-            eprintln!("trackprep: error: {e}");
+            note!("trackprep: error: {e}");
         }
     }
     let count = |f: fn(&Status) -> bool| results.iter().filter(|r| f(&r.status)).count();
-    println!(
-        "{} files: {} converted, {} up to date, {} failed",
+    text.push_str(&format!(
+        "{} files: {} converted, {} up to date, {} failed\n",
         results.len(),
         count(|s| matches!(s, Status::Converted(_))),
         count(|s| matches!(s, Status::UpToDate)),
         failed.len()
-    );
+    ));
+    super::print_out(text)?;
     Ok(ExitCode::from(if failed.is_empty() {
         EXIT_OK
     } else {

@@ -2,7 +2,7 @@
 
 use crate::diff::gate::parse_quantity_value;
 use crate::diff::read::read_report;
-use crate::diff::render::{render, Format};
+use crate::diff::render::{render_to, Format};
 use crate::diff::{diff, FailOn, Options, Tolerances, QUANTITY_COUNT};
 use crate::error::{EXIT_FAILURE, EXIT_OK};
 use clap::Args;
@@ -92,7 +92,7 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode, crate::Error> {
     let old = read_report(&args.old)?;
     let new = read_report(&args.new)?;
     let outcome = diff(&old, &new, &options)?;
-    print!("{}", render(&outcome, args.format));
+    super::write_out(|w| render_to(&outcome, args.format, w))?;
     Ok(ExitCode::from(if outcome.failed() {
         EXIT_FAILURE
     } else {

@@ -32,9 +32,11 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode, crate::Error> {
     let ExportFormat::Csv = args.to;
     let written = crate::export::export_csv(&args.input, args.out.as_deref())?;
     if !args.quiet {
-        for path in written {
-            println!("wrote {}", path.display());
-        }
+        let text: String = written
+            .iter()
+            .map(|p| format!("wrote {}\n", p.display()))
+            .collect();
+        super::print_out(text)?;
     }
     Ok(ExitCode::SUCCESS)
 }

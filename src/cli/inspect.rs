@@ -13,6 +13,6 @@ pub struct InspectArgs {
 
 /// Runs `trackprep inspect`.
 pub fn run(args: &InspectArgs) -> Result<ExitCode, crate::Error> {
-    print!("{}", crate::inspect::describe(&args.input)?);
+    super::print_out(crate::inspect::describe(&args.input)?)?;
     Ok(ExitCode::SUCCESS)
 }

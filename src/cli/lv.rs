@@ -4,14 +4,15 @@
 //! Angles are degrees on the command line and in every output column named
 //! `_deg`; the library works in radians.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 
+use super::emit;
 use crate::error::{EXIT_FAILURE, EXIT_OK};
+use crate::input::file::open_capped;
 use crate::lv::climb::ClimbModel;
 use crate::lv::criteria::{self, Limits, Measurement, Wheel};
 use crate::lv::estimate;
@@ -294,20 +295,6 @@ fn single(option: &str, text: &str) -> Result<f64, Error> {
     Ok(v[0])
 }
 
-/// Writes `bytes` to `out` atomically, or to standard output.
-fn emit(out: Option<&Path>, bytes: &[u8]) -> Result<(), Error> {
-    match out {
-        Some(path) => crate::output::atomic::write_atomically(path, |w| w.write_all(bytes)),
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(bytes)
-                .and_then(|_| stdout.flush())
-                .map_err(|e| Error::io(Path::new("<stdout>"), e))
-        }
-    }
-}
-
 fn csv_row(out: &mut Vec<u8>, values: &[Option<f64>]) {
     for (i, v) in values.iter().enumerate() {
         if i > 0 {
@@ -423,7 +410,7 @@ pub fn run_lv(args: &LvArgs) -> Result<ExitCode, Error> {
             )),
         }
     }
-    emit(args.out.as_deref(), text.as_bytes())?;
+    emit(args.out.as_deref(), text.as_bytes(), &[])?;
     Ok(ExitCode::from(EXIT_OK))
 }
 
@@ -451,6 +438,16 @@ fn run_lv_sweep(
     }
     // One flange angle at a time, so the table shows the degrees as given
     // rather than their round trip through radians.
+    let per_alpha = mus.len().saturating_mul(speeds.len().max(1));
+    if alphas_deg.len().saturating_mul(per_alpha) > nadal::MAX_SWEEP_ROWS {
+        return Err(Error::Usage(format!(
+            "the sweep has {} × {} × {} rows: expected at most {}; use coarser steps",
+            alphas_deg.len(),
+            mus.len(),
+            speeds.len().max(1),
+            nadal::MAX_SWEEP_ROWS
+        )));
+    }
     let mut rows = Vec::new();
     for &a in &alphas_deg {
         for r in nadal::sweep(&[a.to_radians()], &mus, &speeds, climb, sense)? {
@@ -478,7 +475,7 @@ fn run_lv_sweep(
             ],
         );
     }
-    emit(args.out.as_deref(), &out)?;
+    emit(args.out.as_deref(), &out, &[])?;
     Ok(ExitCode::from(EXIT_OK))
 }
 
@@ -549,7 +546,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<ExitCode, Error> {
     } else {
         format!("{} m", format_f64(1.0 / k))
     };
-    eprintln!(
+    note!(
         "climb: flange angle {} deg, mu {}, speed {} m/s, radius {radius_text}, bank angle {} deg",
         format_f64(args.flange_angle),
         format_f64(args.mu),
@@ -627,8 +624,9 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
             ],
         );
     }
-    emit(args.out.as_deref(), &out)?;
-    eprintln!(
+    let reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
+    emit(args.out.as_deref(), &out, &reads)?;
+    note!(
         "climb: prescribed {:?} rise of {} m in {} s; Nadal L/V {} (P2-12)",
         climb.profile,
         format_f64(climb.flange_height),
@@ -636,7 +634,7 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
         format_f64(nadal_lv)
     );
     if let Some((lv, t)) = worst {
-        eprintln!(
+        note!(
             "climb: largest L/V needed {} at t = {} s",
             format_f64(lv),
             format_f64(t)
@@ -646,13 +644,18 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
         .iter()
         .any(|s| s.forces.is_none_or(|f| f.normal < 0.0))
     {
-        eprintln!("climb: note: some samples need a negative normal force or hit friction lock (empty fields)");
+        note!("climb: note: some samples need a negative normal force or hit friction lock (empty fields)");
     }
     Ok(ExitCode::from(EXIT_OK))
 }
 
 fn run_estimate(model: &ClimbModel, path: &Path, args: &ClimbArgs) -> Result<ExitCode, Error> {
-    let table = timeseries::read_table(path, &["t", "a_long", "a_lat", "a_vert"], &[])?;
+    let table = timeseries::read_table_from(
+        open_capped(path)?,
+        path,
+        &["t", "a_long", "a_lat", "a_vert"],
+        &[],
+    )?;
     if table.len() < 2 {
         return Err(
             InputError::new(path, 0, 0, "the climb estimate needs at least two samples").into(),
@@ -676,14 +679,16 @@ fn run_estimate(model: &ClimbModel, path: &Path, args: &ClimbArgs) -> Result<Exi
         }
         out.extend_from_slice(if s.over_flange { b"1\n" } else { b"0\n" });
     }
-    emit(args.out.as_deref(), &out)?;
+    let mut reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
+    reads.push(path);
+    emit(args.out.as_deref(), &out, &reads)?;
     match est.over_flange_at {
-        Some(t) => eprintln!(
+        Some(t) => note!(
             "climb: estimated rise passes the flange height {} m at t = {} s",
             format_f64(args.flange_height),
             format_f64(t)
         ),
-        None => eprintln!(
+        None => note!(
             "climb: estimated rise stays below the flange height {} m",
             format_f64(args.flange_height)
         ),
@@ -693,7 +698,8 @@ fn run_estimate(model: &ClimbModel, path: &Path, args: &ClimbArgs) -> Result<Exi
 
 /// Reads the measured L and V of `criteria`.
 fn read_measurement(path: &Path) -> Result<Measurement, Error> {
-    let table = timeseries::read_table(
+    let table = timeseries::read_table_from(
+        open_capped(path)?,
         path,
         &[],
         &["t", "distance", "l_left", "v_left", "l_right", "v_right"],
@@ -790,8 +796,8 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
         out.extend_from_slice(if e.censored { b"1," } else { b"0," });
         out.extend_from_slice(if e.violation { b"1\n" } else { b"0\n" });
     }
-    emit(args.out.as_deref(), &out)?;
-    eprintln!(
+    emit(args.out.as_deref(), &out, &[&args.input])?;
+    note!(
         "criteria: flange angle {} deg, mu {}: Nadal limit {} (P2-12)",
         format_f64(args.flange_angle),
         format_f64(args.mu),
@@ -805,7 +811,7 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
         criteria::Criterion::Fra5ft,
     ] {
         if let Some((_, why)) = eval.skipped.iter().find(|(s, _)| *s == c) {
-            eprintln!("criteria: {}: not evaluated ({why})", c.name());
+            note!("criteria: {}: not evaluated ({why})", c.name());
             continue;
         }
         let of: Vec<_> = eval
@@ -814,7 +820,7 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
             .filter(|e| e.criterion == c)
             .collect();
         let violations = of.iter().filter(|e| e.violation).count();
-        eprintln!(
+        note!(
             "criteria: {}: {} exceedances, {} violations",
             c.name(),
             of.len(),

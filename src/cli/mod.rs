@@ -1,5 +1,12 @@
 //! The command line: one file per subcommand; each parses its arguments and calls the library.
 
+/// A formatted line on standard error, for notes and warnings ([`note`]).
+macro_rules! note {
+    ($($arg:tt)*) => {
+        $crate::cli::note(format_args!($($arg)*))
+    };
+}
+
 pub mod build;
 pub mod convert;
 pub mod diff;
@@ -113,9 +120,92 @@ pub(crate) fn positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// Writes `bytes` to standard output. A reader that closed the pipe
+/// (`trackprep … | head -1`) is [`crate::Error::ClosedPipe`], which ends the
+/// run quietly; any other failure is an error.
+pub(crate) fn print_out(bytes: impl AsRef<[u8]>) -> Result<(), crate::Error> {
+    write_out(|w| w.write_all(bytes.as_ref()))
+}
+
+/// Runs `write` on buffered standard output and flushes it, with the errors of [`print_out`].
+pub(crate) fn write_out(
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), crate::Error> {
+    use std::io::Write;
+    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+    write(&mut stdout)
+        .and_then(|_| stdout.flush())
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::BrokenPipe => crate::Error::ClosedPipe,
+            _ => crate::Error::io(std::path::Path::new("<standard output>"), e),
+        })
+}
+
+/// Writes a line to standard error; a failure is ignored, as there is nowhere left to report it.
+pub(crate) fn note(line: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
+/// Writes a one-file result: to `out` (atomically, as a one-file output set
+/// that must not replace any of `reads`), or to standard output.
+pub(crate) fn emit(
+    out: Option<&std::path::Path>,
+    bytes: &[u8],
+    reads: &[&std::path::Path],
+) -> Result<(), crate::Error> {
+    use crate::output::{Inputs, OutputLock, OutputSet};
+    match out {
+        Some(path) => {
+            let dir = path.parent().unwrap_or(std::path::Path::new(""));
+            let lock = OutputLock::acquire(dir)?;
+            let inputs = Inputs::of(reads.iter().copied());
+            let mut set = OutputSet::new(&lock, &inputs);
+            set.stage_bytes(path, bytes)?;
+            set.commit().map(|_| ())
+        }
+        None => print_out(bytes),
+    }
+}
+
+/// Signals that would end the process without a word, turned into errors:
+/// SIGXFSZ (a file-size limit, `ulimit -f`) becomes a write error (EFBIG),
+/// which removes the temporary file and says so. SIGPIPE stays ignored, as
+/// Rust sets it, so a closed pipe is an error value that [`print_out`] handles.
+fn ignore_signals() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN at start-up, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
+/// The command line as clap sees it: [`Cli`], with every option value allowed
+/// to start with `-` where it is a number (`--station -5`, `--atol -1`, which
+/// then gets its own range message instead of "unexpected argument").
+pub fn command() -> clap::Command {
+    use clap::CommandFactory;
+    Cli::command().mut_subcommands(|mut sub| {
+        let ids: Vec<clap::Id> = sub
+            .get_arguments()
+            .filter(|a| a.get_action().takes_values())
+            .map(|a| a.get_id().clone())
+            .collect();
+        for id in ids {
+            sub = sub.mut_arg(id, |a| a.allow_negative_numbers(true));
+        }
+        sub
+    })
+}
+
 /// Parses the process arguments, runs the command and reports any error on stderr.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    use clap::FromArgMatches;
+    ignore_signals();
+    let cli = match Cli::from_arg_matches(&command().get_matches()) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let result = match &cli.command {
         Command::Build(args) => build::run(args),
         Command::Diff(args) => diff::run(args),
@@ -129,8 +219,9 @@ pub fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(crate::Error::ClosedPipe) => ExitCode::from(crate::error::EXIT_OK),
         Err(err) => {
-            eprintln!("trackprep: error: {err}");
+            note!("trackprep: error: {err}");
             ExitCode::from(err.exit_code())
         }
     }

@@ -1,7 +1,8 @@
 //! `trackprep plot`: the paper's figures for a track input or a node file.
 
+use super::positive;
 use crate::error::Error;
-use crate::output::write_atomically;
+use crate::output::{Inputs, OutputLock, OutputSet};
 use crate::plot::{load, output_path, FigureId, ImageFormat, RenderOptions, Theme};
 use clap::Args;
 use rayon::prelude::*;
@@ -62,15 +63,6 @@ fn figure(text: &str) -> Result<FigureId, String> {
     })
 }
 
-/// A positive finite number.
-fn positive(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(_) => Err(format!("`{text}` is not a positive finite number")),
-        Err(_) => Err(format!("`{text}` is not a number")),
-    }
-}
-
 /// Runs `trackprep plot`.
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
@@ -83,8 +75,10 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
             .filter(|p| !p.as_os_str().is_empty())
             .map_or_else(|| PathBuf::from("."), PathBuf::from),
     };
-    if !dir.is_dir() {
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let lock = OutputLock::acquire(&dir)?;
+    let mut inputs = Inputs::of([&args.input]);
+    if let Some(p) = &report {
+        inputs.add(p);
     }
     let mut figures = if args.only.is_empty() {
         FigureId::ALL.to_vec()
@@ -105,22 +99,26 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
         .iter()
         .flat_map(|&f| formats.iter().map(move |&x| (f, x)))
         .collect();
-    // Figures are independent: render them across the cores, write each atomically.
-    let written: Vec<Result<PathBuf, Error>> = jobs
+    // Figures are independent: render them across the cores, then write them as one set.
+    let rendered: Vec<Result<(PathBuf, Vec<u8>), Error>> = jobs
         .par_iter()
         .map(|&(figure, format)| {
             let path = output_path(&dir, &data.name, figure, format);
             let rendered = format
                 .render(figure, &data, &options)
                 .map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
-            write_atomically(&path, |w| w.write_all(&rendered.bytes))?;
-            Ok(path)
+            Ok((path, rendered.bytes))
         })
         .collect();
-    let written: Vec<PathBuf> = written.into_iter().collect::<Result<_, _>>()?;
+    let mut set = OutputSet::new(&lock, &inputs);
+    for r in rendered {
+        let (path, bytes) = r?;
+        set.stage_bytes(&path, &bytes)?;
+    }
+    let written = set.commit()?;
     if !args.quiet {
-        println!(
-            "{}: {} segments, {} nodes, {} joints{}",
+        let mut text = format!(
+            "{}: {} segments, {} nodes, {} joints{}\n",
             data.name,
             data.runs.len(),
             data.sample_count() - data.joints.len() * usize::from(data.left_limits),
@@ -132,13 +130,14 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
             }
         );
         for path in &written {
-            println!("wrote {}", path.display());
+            text.push_str(&format!("wrote {}\n", path.display()));
         }
-        println!(
-            "{} images in {:.2} s",
+        text.push_str(&format!(
+            "{} images in {:.2} s\n",
             written.len(),
             start.elapsed().as_secs_f64()
-        );
+        ));
+        super::print_out(text)?;
     }
     Ok(ExitCode::SUCCESS)
 }

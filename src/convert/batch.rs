@@ -3,9 +3,11 @@
 
 use super::{convert_file, is_toml, output_name, output_paths, Converted, Options, Source};
 use crate::error::{Error, InputError};
+use crate::output::{Inputs, OutputLock};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::SystemTime;
@@ -135,7 +137,7 @@ fn dependencies(path: &Path, options: &Options) -> Vec<PathBuf> {
         deps.push(m.path.clone());
     }
     if is_toml(path) {
-        let points_file = std::fs::read_to_string(path)
+        let points_file = crate::input::read_text(path)
             .ok()
             .and_then(|t| t.parse::<toml::Table>().ok())
             .and_then(|t| t.get("points_file")?.as_str().map(str::to_string));
@@ -146,8 +148,37 @@ fn dependencies(path: &Path, options: &Options) -> Vec<PathBuf> {
     deps
 }
 
-/// Whether every output of `path` exists and is at least as new as every
-/// dependency (the rule of `make`).
+/// The comment line of a converted segment table that records its source.
+pub fn source_stamp(path: &Path) -> String {
+    let absolute = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    format!("# source: {}", absolute.display())
+}
+
+/// Whether the segment table at `table` was converted from `path` (by its source stamp).
+fn converted_from(table: &Path, path: &Path) -> bool {
+    let Ok(file) = crate::input::file::open_input(table) else {
+        return false;
+    };
+    let stamp = source_stamp(path);
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    // The stamp is among the first comment lines; a few suffice.
+    for n in 1..=8 {
+        match crate::input::file::read_line_bounded(&mut reader, &mut line, table, n) {
+            Ok(true) => {
+                if String::from_utf8_lossy(&line).trim_end() == stamp {
+                    return true;
+                }
+            }
+            _ => return false,
+        }
+    }
+    false
+}
+
+/// Whether every output of `path` exists, is at least as new as every
+/// dependency (the rule of `make`), and was converted from this very file
+/// (outputs of another file of the same name are not up to date).
 pub fn up_to_date(path: &Path, options: &Options) -> bool {
     let outputs = output_paths(&output_name(path), &options.out_dir, &options.output);
     let Some(oldest_output) = outputs
@@ -164,7 +195,42 @@ pub fn up_to_date(path: &Path, options: &Options) -> bool {
     else {
         return false;
     };
-    oldest_output.iter().min() >= newest_dep.iter().max()
+    let table = outputs.last().expect("the segment table is an output");
+    oldest_output.iter().min() >= newest_dep.iter().max() && converted_from(table, path)
+}
+
+/// Most worker threads per core: more only adds contention (and, unbounded,
+/// can start threads until the machine drowns).
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
+/// The worker count for `requested` jobs on this machine, and a note when it was capped.
+pub fn job_count(requested: Option<usize>) -> (usize, Option<String>) {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match requested {
+        None => (cores, None),
+        Some(n) if n > cores * MAX_JOBS_PER_CORE => {
+            let cap = cores * MAX_JOBS_PER_CORE;
+            (
+                cap,
+                Some(format!(
+                    "--jobs {n}: capped at {cap} ({MAX_JOBS_PER_CORE} per core on {cores} cores)"
+                )),
+            )
+        }
+        Some(n) => (n.max(1), None),
+    }
+}
+
+/// Every file a batch reads: its sources, the mapping file and the CSV files
+/// TOML sources name.
+pub fn batch_inputs(files: &[PathBuf], options: &Options) -> Inputs {
+    let mut inputs = Inputs::new();
+    for f in files {
+        for d in dependencies(f, options) {
+            inputs.add(&d);
+        }
+    }
+    inputs
 }
 
 /// Converts `files` into `options.out_dir` with `options.jobs` threads and
@@ -176,7 +242,21 @@ pub fn run(
     options: &Options,
     progress: Progress,
 ) -> Result<Vec<FileResult>, Error> {
-    std::fs::create_dir_all(&options.out_dir).map_err(|e| Error::io(&options.out_dir, e))?;
+    let lock = OutputLock::acquire(&options.out_dir)?;
+    let inputs = batch_inputs(files, options);
+    // An output that would replace a file the batch reads stops the batch before anything is written.
+    for f in files {
+        for out in output_paths(&output_name(f), &options.out_dir, &options.output) {
+            if let Some(input) = inputs.find(&out) {
+                return Err(Error::Usage(format!(
+                    "{}: converting {} would replace {}, which this batch reads: choose another --out folder",
+                    out.display(),
+                    f.display(),
+                    input.display()
+                )));
+            }
+        }
+    }
     let mut owner: HashMap<String, &Path> = HashMap::new();
     let mut clash: Vec<Option<Error>> = Vec::with_capacity(files.len());
     for f in files {
@@ -200,9 +280,10 @@ pub fn run(
             }
         }
     }
-    let threads = options
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (threads, capped) = job_count(options.jobs);
+    if let (Some(note), false) = (capped, progress == Progress::Quiet) {
+        let _ = writeln!(std::io::stderr(), "trackprep: note: {note}");
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -231,7 +312,7 @@ pub fn run(
                         source: None,
                         status: Status::Failed(e),
                     },
-                    None => one(path, options),
+                    None => one(path, options, &lock, &inputs),
                 };
                 let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                 let status = match &result.status {
@@ -245,7 +326,11 @@ pub fn run(
                         bar.inc(1);
                     }
                     (None, Progress::Lines) => {
-                        eprintln!("[{k}/{total}] {}: {status}", path.display())
+                        let _ = writeln!(
+                            std::io::stderr(),
+                            "[{k}/{total}] {}: {status}",
+                            path.display()
+                        );
                     }
                     _ => {}
                 }
@@ -260,7 +345,7 @@ pub fn run(
 }
 
 /// One file: skipped if up to date, else converted, a panic caught as a failure.
-fn one(path: &Path, options: &Options) -> FileResult {
+fn one(path: &Path, options: &Options, lock: &OutputLock, inputs: &Inputs) -> FileResult {
     if !options.force && up_to_date(path, options) {
         return FileResult {
             path: path.to_path_buf(),
@@ -268,8 +353,9 @@ fn one(path: &Path, options: &Options) -> FileResult {
             status: Status::UpToDate,
         };
     }
-    let outcome =
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| convert_file(path, options)));
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        convert_file(path, options, lock, inputs)
+    }));
     let (source, status) = match outcome {
         Ok(Ok((source, converted))) => (Some(source), Status::Converted(converted)),
         Ok(Err(failure)) => (failure.source, Status::Failed(failure.error)),

@@ -11,12 +11,12 @@ pub mod batch;
 pub mod layout;
 pub mod sampled;
 
-use crate::build::{build_input, Format, OutputOptions};
+use crate::build::{stage_build, OutputOptions};
 use crate::error::Error;
 use crate::input::validate::check_points;
 use crate::input::{read_text, read_track, Settings, SettingsOverride, TablePoint, TrackInput};
 use crate::output::number::format_f64;
-use crate::output::write_atomically;
+use crate::output::{Inputs, OutputLock, OutputSet};
 use crate::report::JointRow;
 use layout::{InputKind, Mapping};
 use std::path::{Path, PathBuf};
@@ -97,14 +97,7 @@ pub fn output_name(path: &Path) -> String {
 
 /// The files converting `name` writes into `out_dir` under `output`, the segment table last.
 pub fn output_paths(name: &str, out_dir: &Path, output: &OutputOptions) -> Vec<PathBuf> {
-    let mut paths = Vec::new();
-    if output.formats.contains(&Format::Csv) {
-        paths.push(out_dir.join(format!("{name}.nodes.csv")));
-        paths.push(out_dir.join(format!("{name}.joints.csv")));
-    }
-    if output.formats.contains(&Format::Mcap) {
-        paths.push(out_dir.join(format!("{name}.mcap")));
-    }
+    let mut paths = crate::build::output_paths(name, out_dir, output);
     paths.push(out_dir.join(format!("{name}.table.csv")));
     paths
 }
@@ -185,24 +178,29 @@ pub fn read_source(path: &Path, options: &Options) -> Result<ReadSource, Failure
     Ok(ReadSource { source, input, fit })
 }
 
-/// Converts one source: reads it, builds it and writes its outputs into
-/// `options.out_dir`, each atomically, the segment table last. Nothing is
-/// written unless the source is valid.
-pub fn convert_file(path: &Path, options: &Options) -> Result<(Source, Converted), Failure> {
+/// Converts one source: reads it, builds it and writes its outputs into the
+/// folder `lock` holds as one output set, the segment table last; none of
+/// them may replace one of `inputs` (every file the batch reads). Nothing is
+/// written unless the source is valid and every output was written whole.
+pub fn convert_file(
+    path: &Path,
+    options: &Options,
+    lock: &OutputLock,
+    inputs: &Inputs,
+) -> Result<(Source, Converted), Failure> {
     let ReadSource { source, input, fit } = read_source(path, options)?;
     let fail = |error: Error| Failure {
         source: Some(source),
         error,
     };
-    let points = input.points.clone();
-    let outcome = build_input(input, Some(&options.out_dir), &options.output).map_err(fail)?;
-    let table_path = options
-        .out_dir
-        .join(format!("{}.table.csv", outcome.input.name));
-    let text = table_text(path, source, &points, fit.as_ref());
-    write_atomically(&table_path, |w| w.write_all(text.as_bytes())).map_err(fail)?;
-    let mut written = outcome.written;
-    written.push(table_path);
+    let mut set = OutputSet::new(lock, inputs);
+    let table_path = set.path(&format!("{}.table.csv", input.name));
+    set.check(&table_path).map_err(fail)?;
+    let text = table_text(path, source, &input.points, fit.as_ref());
+    let outcome = stage_build(input, &mut set, &options.output).map_err(fail)?;
+    set.stage_bytes(&table_path, text.as_bytes())
+        .map_err(fail)?;
+    let written = set.commit().map_err(fail)?;
     Ok((
         source,
         Converted {
@@ -242,8 +240,9 @@ pub fn table_text(
     fit: Option<&sampled::Fit>,
 ) -> String {
     let mut text = format!(
-        "# trackprep convert: segment table of {} ({source})\n",
-        path.display()
+        "# trackprep convert: segment table of {} ({source})\n{}\n",
+        path.display(),
+        batch::source_stamp(path)
     );
     if let Some(fit) = fit {
         text.push_str(&format!(

@@ -226,7 +226,7 @@ impl JointsLayout {
 }
 
 /// Parses a joints report (SPEC section 4); columns are found by name, in any order.
-fn parse_joints(path: &Path, text: &str) -> Result<Report, Error> {
+pub fn parse_joints(path: &Path, text: &str) -> Result<Report, Error> {
     let mut lines = data_lines(text);
     let (header_line, header) = lines.next().expect("the caller found a header");
     let layout = JointsLayout::from_header(path, header_line, &fields(header))?;

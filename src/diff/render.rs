@@ -9,7 +9,8 @@ use super::{
 };
 use crate::output::number::format_f64;
 use crate::report::QUANTITIES;
-use serde_json::{json, Value};
+use serde::Serialize;
+use std::io::Write as _;
 
 /// An output format of `trackprep diff`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -29,6 +30,14 @@ pub fn render(diff: &Diff, format: Format) -> String {
         Format::Table => table(diff),
         Format::Markdown => markdown(diff),
         Format::Json => json(diff),
+    }
+}
+
+/// Writes `diff` in `format` to `out`; JSON is streamed, not built in memory first.
+pub fn render_to(diff: &Diff, format: Format, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    match format {
+        Format::Json => write_json(diff, out),
+        _ => out.write_all(render(diff, format).as_bytes()),
     }
 }
 
@@ -355,126 +364,258 @@ pub fn markdown(diff: &Diff) -> String {
     text
 }
 
-fn number(x: Option<f64>) -> Value {
-    x.map_or(Value::Null, |v| json!(v))
+/// A sequence serialized from an iterator as it is written, never held whole.
+struct LazySeq<I>(std::cell::RefCell<Option<I>>);
+
+fn lazy_seq<I>(iter: I) -> LazySeq<I> {
+    LazySeq(std::cell::RefCell::new(Some(iter)))
 }
 
-fn record_json(j: &JointRow) -> Value {
-    json!({
-        "joint": j.index,
-        "s": j.s,
-        "left_kind": j.left_kind.name(),
-        "right_kind": j.right_kind.name(),
-    })
+impl<I> Serialize for LazySeq<I>
+where
+    I: Iterator,
+    I::Item: Serialize,
+{
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let iter = self
+            .0
+            .borrow_mut()
+            .take()
+            .ok_or_else(|| serde::ser::Error::custom("a lazy sequence serializes once"))?;
+        serializer.collect_seq(iter)
+    }
 }
 
-/// One JSON object: sources, options, counts, every joint with its changes, the failures and the verdict.
-pub fn json(diff: &Diff) -> String {
-    let o = &diff.options;
-    let per_quantity = |values: &[Option<f64>; QUANTITY_COUNT]| -> Value {
-        let map: serde_json::Map<String, Value> = (0..QUANTITY_COUNT)
-            .filter_map(|q| Some((QUANTITIES[q].name.to_string(), json!(values[q]?))))
-            .collect();
-        Value::Object(map)
-    };
-    let source = |(path, kind): &(std::path::PathBuf, super::SourceKind)| json!({ "path": path.to_string_lossy(), "kind": kind.name() });
-    let joints: Vec<Value> = diff
-        .comparison
-        .joints
-        .iter()
-        .map(|j| {
-            let mut changes: Vec<Value> = Vec::new();
-            if let (Some(old), Some(new)) = (&j.old, &j.new) {
-                if j.left_kind_changed {
-                    changes.push(json!({"column": "left_kind", "old": old.left_kind.name(), "new": new.left_kind.name()}));
-                }
-                if j.right_kind_changed {
-                    changes.push(json!({"column": "right_kind", "old": old.right_kind.name(), "new": new.right_kind.name()}));
-                }
-            }
-            changes.extend(j.changes.iter().map(|c| {
-                json!({
-                    "column": c.column(),
-                    "quantity": QUANTITIES[c.quantity].name,
-                    "side": c.side.name(),
-                    "unit": unit(c.quantity),
-                    "old": number(c.old),
-                    "new": number(c.new),
-                    "change": number(c.delta()),
-                    "worse": c.worse,
-                })
-            }));
-            json!({
-                "status": j.status().name(),
-                "old": j.old.as_ref().map_or(Value::Null, record_json),
-                "new": j.new.as_ref().map_or(Value::Null, record_json),
-                "changes": changes,
-            })
-        })
-        .collect();
-    let failures: Vec<Value> = diff
-        .failures
-        .iter()
-        .map(|f| {
-            let j = &diff.comparison.joints[f.joint];
-            let mut v = json!({
-                "joint": j.latest().index,
-                "s": j.latest().s,
-                "message": failure_text(diff, f),
+#[derive(Serialize)]
+struct SourceJson<'a> {
+    path: std::borrow::Cow<'a, str>,
+    kind: &'static str,
+}
+
+fn source_json((path, kind): &(std::path::PathBuf, super::SourceKind)) -> SourceJson<'_> {
+    SourceJson {
+        path: path.to_string_lossy(),
+        kind: kind.name(),
+    }
+}
+
+#[derive(Serialize)]
+struct RecordJson {
+    joint: usize,
+    s: f64,
+    left_kind: &'static str,
+    right_kind: &'static str,
+}
+
+fn record_json(j: &JointRow) -> RecordJson {
+    RecordJson {
+        joint: j.index,
+        s: j.s,
+        left_kind: j.left_kind.name(),
+        right_kind: j.right_kind.name(),
+    }
+}
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum ChangeJson {
+    Kind {
+        column: &'static str,
+        old: &'static str,
+        new: &'static str,
+    },
+    Value {
+        column: String,
+        quantity: &'static str,
+        side: &'static str,
+        unit: &'static str,
+        old: Option<f64>,
+        new: Option<f64>,
+        change: Option<f64>,
+        worse: bool,
+    },
+}
+
+#[derive(Serialize)]
+struct JointJson {
+    status: &'static str,
+    old: Option<RecordJson>,
+    new: Option<RecordJson>,
+    changes: Vec<ChangeJson>,
+}
+
+fn joint_json(j: &JointDiff) -> JointJson {
+    let mut changes = Vec::new();
+    if let (Some(old), Some(new)) = (&j.old, &j.new) {
+        if j.left_kind_changed {
+            changes.push(ChangeJson::Kind {
+                column: "left_kind",
+                old: old.left_kind.name(),
+                new: new.left_kind.name(),
             });
-            let extra = match f.reason {
-                Reason::Added => json!({"reason": "added"}),
-                Reason::Removed => json!({"reason": "removed"}),
-                Reason::Changed(n) => json!({"reason": "changed", "changes": n}),
-                Reason::Worse(c) => json!({"reason": "worse", "column": j.changes[c].column()}),
-                Reason::MaxJump {
-                    quantity,
-                    jump,
-                    limit,
-                } => json!({
-                    "reason": "max_jump",
-                    "column": column_name(quantity, Side::Jump),
-                    "jump": jump,
-                    "limit": limit,
-                }),
-            };
-            if let (Value::Object(v), Value::Object(extra)) = (&mut v, extra) {
-                v.extend(extra);
-            }
-            v
-        })
-        .collect();
+        }
+        if j.right_kind_changed {
+            changes.push(ChangeJson::Kind {
+                column: "right_kind",
+                old: old.right_kind.name(),
+                new: new.right_kind.name(),
+            });
+        }
+    }
+    changes.extend(j.changes.iter().map(|c| ChangeJson::Value {
+        column: c.column(),
+        quantity: QUANTITIES[c.quantity].name,
+        side: c.side.name(),
+        unit: unit(c.quantity),
+        old: c.old,
+        new: c.new,
+        change: c.delta(),
+        worse: c.worse,
+    }));
+    JointJson {
+        status: j.status().name(),
+        old: j.old.as_ref().map(record_json),
+        new: j.new.as_ref().map(record_json),
+        changes,
+    }
+}
+
+#[derive(Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+enum ReasonJson {
+    Added,
+    Removed,
+    Changed {
+        changes: usize,
+    },
+    Worse {
+        column: String,
+    },
+    MaxJump {
+        column: String,
+        jump: f64,
+        limit: f64,
+    },
+}
+
+#[derive(Serialize)]
+struct FailureJson {
+    joint: usize,
+    s: f64,
+    message: String,
+    #[serde(flatten)]
+    reason: ReasonJson,
+}
+
+fn failure_json(diff: &Diff, f: &Failure) -> FailureJson {
+    let j = &diff.comparison.joints[f.joint];
+    FailureJson {
+        joint: j.latest().index,
+        s: j.latest().s,
+        message: failure_text(diff, f),
+        reason: match f.reason {
+            Reason::Added => ReasonJson::Added,
+            Reason::Removed => ReasonJson::Removed,
+            Reason::Changed(n) => ReasonJson::Changed { changes: n },
+            Reason::Worse(c) => ReasonJson::Worse {
+                column: j.changes[c].column(),
+            },
+            Reason::MaxJump {
+                quantity,
+                jump,
+                limit,
+            } => ReasonJson::MaxJump {
+                column: column_name(quantity, Side::Jump),
+                jump,
+                limit,
+            },
+        },
+    }
+}
+
+/// Per-quantity values as an object of the quantities given.
+struct PerQuantity<'a>(&'a [Option<f64>; QUANTITY_COUNT]);
+
+impl Serialize for PerQuantity<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer
+            .collect_map((0..QUANTITY_COUNT).filter_map(|q| Some((QUANTITIES[q].name, self.0[q]?))))
+    }
+}
+
+#[derive(Serialize)]
+struct OptionsJson<'a> {
+    atol: f64,
+    rtol: f64,
+    tol: PerQuantity<'a>,
+    s_tol: f64,
+    fail_on: &'static str,
+    max_jump: PerQuantity<'a>,
+}
+
+#[derive(Serialize)]
+struct CountsJson {
+    unchanged: usize,
+    changed: usize,
+    added: usize,
+    removed: usize,
+}
+
+/// Writes one JSON object — sources, options, counts, every joint with its
+/// changes, the failures and the verdict — to `out` as it goes: memory does
+/// not grow with the number of joints beyond the comparison itself.
+pub fn write_json(diff: &Diff, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    #[derive(Serialize)]
+    struct DiffJson<'a, J, F> {
+        old: SourceJson<'a>,
+        new: SourceJson<'a>,
+        options: OptionsJson<'a>,
+        counts: CountsJson,
+        joints: J,
+        failures: F,
+        failed: bool,
+    }
+    let o = &diff.options;
     let c = &diff.comparison;
-    let value = json!({
-        "old": source(&diff.old),
-        "new": source(&diff.new),
-        "options": {
-            "atol": o.tolerances.atol,
-            "rtol": o.tolerances.rtol,
-            "tol": per_quantity(&o.tolerances.per_quantity),
-            "s_tol": o.s_tol,
-            "fail_on": o.fail_on.name(),
-            "max_jump": per_quantity(&o.max_jump),
+    let value = DiffJson {
+        old: source_json(&diff.old),
+        new: source_json(&diff.new),
+        options: OptionsJson {
+            atol: o.tolerances.atol,
+            rtol: o.tolerances.rtol,
+            tol: PerQuantity(&o.tolerances.per_quantity),
+            s_tol: o.s_tol,
+            fail_on: o.fail_on.name(),
+            max_jump: PerQuantity(&o.max_jump),
         },
-        "counts": {
-            "unchanged": c.count(JointStatus::Unchanged),
-            "changed": c.count(JointStatus::Changed),
-            "added": c.count(JointStatus::Added),
-            "removed": c.count(JointStatus::Removed),
+        counts: CountsJson {
+            unchanged: c.count(JointStatus::Unchanged),
+            changed: c.count(JointStatus::Changed),
+            added: c.count(JointStatus::Added),
+            removed: c.count(JointStatus::Removed),
         },
-        "joints": joints,
-        "failures": failures,
-        "failed": diff.failed(),
-    });
-    let mut text = serde_json::to_string_pretty(&value).expect("a JSON value serializes");
-    text.push('\n');
-    text
+        joints: lazy_seq(c.joints.iter().map(joint_json)),
+        failures: lazy_seq(diff.failures.iter().map(|f| failure_json(diff, f))),
+        failed: diff.failed(),
+    };
+    let mut out = std::io::BufWriter::new(out);
+    serde_json::to_writer_pretty(&mut out, &value).map_err(std::io::Error::from)?;
+    out.write_all(b"\n")?;
+    out.flush()
+}
+
+/// [`write_json`] into a string.
+pub fn json(diff: &Diff) -> String {
+    let mut text = Vec::new();
+    write_json(diff, &mut text).expect("writing to memory cannot fail");
+    String::from_utf8(text).expect("JSON is UTF-8")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::diff::{diff, quantity_index, read::read_report, Options, Report};
+    use serde_json::Value;
     use std::path::Path;
 
     fn table1() -> Report {

@@ -116,6 +116,20 @@ fn signed_sqrt(v2: f64) -> f64 {
     v2.signum() * v2.abs().sqrt()
 }
 
+/// The signed speed with v² = numerator / denominator (denominator ≠ 0):
+/// sign(v²)·sqrt(|v²|), taken as a ratio of square roots where the quotient
+/// itself would overflow or underflow (a curvature of 1e-320 still gives a
+/// finite speed).
+fn signed_speed(numerator: f64, denominator: f64) -> f64 {
+    let v2 = numerator / denominator;
+    if v2.is_finite() && (v2 != 0.0 || numerator == 0.0) {
+        signed_sqrt(v2)
+    } else {
+        let sign = numerator.signum() * denominator.signum();
+        sign * numerator.abs().sqrt() / denominator.abs().sqrt()
+    }
+}
+
 impl Segment {
     /// A segment from its end values; the start heading and position come from the previous segment.
     pub fn new(
@@ -300,7 +314,7 @@ impl Segment {
         let sl = phi_linear.sin();
         let n = normal(psi, theta, phi_frenet);
         let q = quaternion(psi, theta, phi_linear);
-        let over_kappa = |numerator: f64| (kappa != 0.0).then(|| signed_sqrt(numerator / kappa));
+        let over_kappa = |numerator: f64| (kappa != 0.0).then(|| signed_speed(numerator, kappa));
         State {
             s,
             psi,
@@ -317,7 +331,7 @@ impl Segment {
             balance_speed_frenet: over_kappa(gravity * ct * sf),
             balance_speed_linear: over_kappa(gravity * ct * sl),
             balance_speed_track: (c_h != 0.0)
-                .then(|| signed_sqrt(gravity * phi_linear.tan() / c_h)),
+                .then(|| signed_speed(gravity * phi_linear.tan(), c_h)),
             quaternion: [q.w, q.i, q.j, q.k],
         }
     }
@@ -400,6 +414,24 @@ mod tests {
         assert!((st.kappa - up.c_v()).abs() < 1e-20);
         assert!(st.balance_speed_frenet.is_some());
         assert!(st.balance_speed_track.is_none());
+    }
+
+    #[test]
+    fn balance_speeds_stay_finite_for_the_smallest_curvatures() {
+        let g = 9.81;
+        let tiny = 5e-324_f64;
+        // √(0.1962 / 4.9e-324) ≈ 2e161, through logarithms as an independent check.
+        let expected = (0.5 * ((g * 0.02f64).ln() - tiny.ln())).exp();
+        let v = signed_speed(g * 0.02, tiny);
+        assert!(
+            v.is_finite() && (v / expected - 1.0).abs() < 1e-12,
+            "{v} vs {expected}"
+        );
+        assert!(signed_speed(-g * 0.02, tiny) < 0.0);
+        assert_eq!(signed_speed(0.0, tiny), 0.0);
+        // Ordinary values are the plain signed square root.
+        assert_eq!(signed_speed(2.0, 0.5), 2.0);
+        assert_eq!(signed_speed(-2.0, 0.5), -2.0);
     }
 
     #[test]

@@ -74,11 +74,23 @@ impl Quantity {
                     Ok(theta)
                 } else {
                     Err(format!(
-                        "theta = {value} is not a vertical-development angle: expected |θ| < π/2"
+                        "theta = {} is not a vertical-development angle: expected |θ| < π/2",
+                        crate::output::number::format_f64(value)
                     ))
                 }
             }
-            Quantity::Grade => Ok(units.theta_from_grade(value)),
+            Quantity::Grade => {
+                // atan of a huge grade rounds to π/2: a vertical track, refused as θ is.
+                let theta = units.theta_from_grade(value);
+                if theta.abs() < std::f64::consts::FRAC_PI_2 {
+                    Ok(theta)
+                } else {
+                    Err(format!(
+                        "grade = {} gives θ = ±π/2 (a vertical track): expected a finite slope",
+                        crate::output::number::format_f64(value)
+                    ))
+                }
+            }
         }
     }
 }
@@ -91,8 +103,11 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
     }
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("`{t}` is not finite: expected a finite number")),
-        Err(_) => Err(format!("`{t}` is not a number")),
+        Ok(_) => Err(format!(
+            "`{}` is not finite: expected a finite number",
+            crate::error::excerpt(t)
+        )),
+        Err(_) => Err(format!("`{}` is not a number", crate::error::excerpt(t))),
     }
 }
 
@@ -220,6 +235,10 @@ pub fn parse_table(file: &Path, text: &str, units: &Units) -> Result<Vec<TablePo
     let mut points = Vec::new();
     for record in records {
         let record = record.map_err(csv_error)?;
+        // A line of spaces is a blank line, and blank lines are ignored.
+        if record.len() == 1 && record[0].is_empty() {
+            continue;
+        }
         let line = lines.line_of(&record);
         if record.len() != width {
             return Err(InputError::new(
@@ -361,5 +380,7 @@ mod tests {
         assert!(e.starts_with("t.csv:8:2:"), "{e}");
         let e = parse("").unwrap_err();
         assert!(e.starts_with("t.csv:1:1: empty file"), "{e}");
+        let e = parse("s,curvature,superelevation\n0,0,0\n  \n\t\n1,0,x\n").unwrap_err();
+        assert!(e.starts_with("t.csv:5:3:"), "{e}");
     }
 }

@@ -6,6 +6,7 @@
 //! [`InputError`] naming file, line and column.
 
 pub mod csv;
+pub mod file;
 pub mod toml;
 pub mod units;
 pub mod validate;
@@ -13,6 +14,7 @@ pub mod validate;
 use crate::error::{Error, InputError};
 use std::path::{Path, PathBuf};
 
+pub use file::read_text;
 pub use units::Units;
 
 /// One row of the segment table, in SI units.
@@ -98,6 +100,17 @@ pub struct SettingsOverride {
 }
 
 impl SettingsOverride {
+    /// Whether the setting called `name` (as in `[settings]`) is given here.
+    pub fn gives(&self, name: &str) -> bool {
+        match name {
+            "spacing" => self.spacing.is_some(),
+            "cant_base" => self.cant_base.is_some(),
+            "gravity" => self.gravity.is_some(),
+            "bank_formula" => self.bank_formula.is_some(),
+            _ => false,
+        }
+    }
+
     /// `base` with every setting given here replacing its value.
     pub fn apply(&self, mut base: Settings) -> Settings {
         if let Some(v) = self.spacing {
@@ -138,15 +151,36 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
     let is_toml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    let (points_path, points, settings) = if is_toml {
+    let (points_path, points, settings, locations) = if is_toml {
         let parsed = toml::read_toml(path)?;
-        (parsed.points_path, parsed.points, parsed.settings)
+        (
+            parsed.points_path,
+            parsed.points,
+            parsed.settings,
+            parsed.setting_locations,
+        )
     } else {
         let text = read_text(path)?;
         let points = csv::parse_table(path, &text, &Units::default())?;
-        (path.to_path_buf(), points, Settings::default())
+        (path.to_path_buf(), points, Settings::default(), Vec::new())
     };
     let settings = overrides.apply(settings);
+    if let Err((name, message)) = validate::check_settings(&settings) {
+        // A value from the file is located there; one from the command line is named as an option.
+        let located = locations
+            .iter()
+            .find(|(n, _, _)| *n == name && !overrides.gives(name));
+        return Err(match located {
+            Some(&(_, line, column)) => InputError::new(path, line, column, message),
+            None => InputError::new(
+                path,
+                0,
+                0,
+                format!("{message} (--{})", name.replace('_', "-")),
+            ),
+        }
+        .into());
+    }
     validate::check_points(&points_path, &points, &settings)?;
     let name = path
         .file_stem()
@@ -161,21 +195,33 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
     })
 }
 
-/// Reads a whole text file; a file that is not UTF-8 is an input error, not an I/O error.
-pub(crate) fn read_text(path: &Path) -> Result<String, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    String::from_utf8(bytes).map_err(|e| {
-        let offset = e.utf8_error().valid_up_to();
-        let text = String::from_utf8_lossy(&e.into_bytes()[..offset]).into_owned();
-        let (line, column) = line_column(&text, offset);
-        InputError::new(
-            path,
-            line,
-            column,
-            "not UTF-8 text: expected a CSV or TOML text file",
-        )
-        .into()
-    })
+/// Where each line of a text starts, for many byte offset → line and column
+/// look-ups (one per TOML value) in logarithmic time each.
+pub(crate) struct LineIndex<'a> {
+    text: &'a str,
+    starts: Vec<usize>,
+}
+
+impl<'a> LineIndex<'a> {
+    /// The index of `text`.
+    pub(crate) fn new(text: &'a str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        LineIndex { text, starts }
+    }
+
+    /// 1-based line and column (in characters) of byte `offset`, as [`line_column`] gives them.
+    pub(crate) fn locate(&self, offset: usize) -> (u64, u64) {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|&s| s <= offset);
+        let start = self.starts[line - 1];
+        let column = self.text[start..offset].chars().count() as u64 + 1;
+        (line as u64, column)
+    }
 }
 
 /// 1-based line and column (in characters) of a byte offset in `text`.
@@ -198,6 +244,10 @@ mod tests {
         assert_eq!(line_column(text, 0), (1, 1));
         assert_eq!(line_column(text, 4), (2, 1));
         assert_eq!(line_column(text, 10), (3, 3));
+        let index = LineIndex::new(text);
+        for offset in 0..=text.len() + 2 {
+            assert_eq!(index.locate(offset), line_column(text, offset), "{offset}");
+        }
     }
 
     #[test]

@@ -30,7 +30,7 @@
 //! ```
 
 use super::csv::{Quantity, COLUMN_NAMES};
-use super::{line_column, read_text, BankFormula, Location, Settings, TablePoint, Units};
+use super::{read_text, BankFormula, LineIndex, Location, Settings, TablePoint, Units};
 use crate::error::{Error, InputError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -45,6 +45,8 @@ pub struct ParsedToml {
     pub points: Vec<TablePoint>,
     /// The file's settings.
     pub settings: Settings,
+    /// Line and column of each setting the file gives, by its `[settings]` key.
+    pub setting_locations: Vec<(&'static str, u64, u64)>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -91,8 +93,9 @@ pub fn read_toml(path: &Path) -> Result<ParsedToml, Error> {
 
 /// Parses TOML `text` read from `path`.
 pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
+    let lines = LineIndex::new(text);
     let at = |span: std::ops::Range<usize>, message: String| -> InputError {
-        let (line, column) = line_column(text, span.start);
+        let (line, column) = lines.locate(span.start);
         InputError::new(path, line, column, message)
     };
     let file: TrackFile = toml::from_str(text).map_err(|e| {
@@ -100,6 +103,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
         at(span, e.message().trim().to_string())
     })?;
     let settings = settings_from(&file.settings, &at)?;
+    let setting_locations = setting_locations(&file.settings, &lines);
     let units = file.units;
     let (points_path, points) = match (file.points, file.points_file) {
         (Some(_), Some(f)) => {
@@ -140,7 +144,32 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
                 .parent()
                 .unwrap_or_else(|| Path::new(""))
                 .join(f.get_ref());
-            let csv_text = read_text(&csv_path)?;
+            let is_self = match (path.canonicalize(), csv_path.canonicalize()) {
+                (Ok(a), Ok(b)) => a == b,
+                _ => false,
+            };
+            if is_self {
+                return Err(at(
+                    f.span(),
+                    format!(
+                        "points_file = \"{}\" names this TOML file itself: expected a CSV segment table",
+                        f.get_ref()
+                    ),
+                )
+                .into());
+            }
+            // The TOML's own location says where a missing or unreadable points file was named.
+            let csv_text = read_text(&csv_path).map_err(|e| match e {
+                Error::Io { path: p, source } => Error::from(at(
+                    f.span(),
+                    format!("points_file {}: {source}", p.display()),
+                )),
+                Error::Input(ie) if ie.line == 0 => Error::from(at(
+                    f.span(),
+                    format!("points_file {}: {}", ie.file.display(), ie.message),
+                )),
+                other => other,
+            })?;
             let points = super::csv::parse_table(&csv_path, &csv_text, &units)?;
             (csv_path, points)
         }
@@ -149,7 +178,25 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
         points_path,
         points,
         settings,
+        setting_locations,
     })
+}
+
+/// Where each setting given in `[settings]` is.
+fn setting_locations(file: &SettingsFile, lines: &LineIndex) -> Vec<(&'static str, u64, u64)> {
+    let mut found = Vec::new();
+    let mut add = |name: &'static str, span: Option<std::ops::Range<usize>>| {
+        if let Some(span) = span {
+            let (line, column) = lines.locate(span.start);
+            found.push((name, line, column));
+        }
+    };
+    add("spacing", file.spacing.as_ref().map(|v| v.span()));
+    add("cant_base", file.cant_base.as_ref().map(|v| v.span()));
+    add("gravity", file.gravity.as_ref().map(|v| v.span()));
+    add("origin", file.origin.as_ref().map(|v| v.span()));
+    add("heading", file.heading.as_ref().map(|v| v.span()));
+    found
 }
 
 fn settings_from(
@@ -166,7 +213,7 @@ fn settings_from(
                     x.span(),
                     format!(
                         "{name} = {}: expected a positive number of {unit}",
-                        x.get_ref()
+                        crate::output::number::format_f64(*x.get_ref())
                     ),
                 )),
             }

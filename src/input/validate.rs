@@ -2,6 +2,7 @@
 
 use super::{Settings, TablePoint};
 use crate::error::InputError;
+use crate::output::number::format_f64;
 use std::path::Path;
 
 /// Largest |s| accepted [m]: 100,000 km, more than any railway's length, and far
@@ -15,12 +16,86 @@ pub const MAX_NODES: u64 = u32::MAX as u64;
 /// table is not a track, and integrating it would take unbounded time.
 pub const MAX_SEGMENT_TURN: f64 = 1e5;
 
+/// Largest gravitational acceleration accepted [m/s²]: more than at the Sun's
+/// surface; beyond it the setting is a mistake (a unit, a typo), and balance
+/// speeds would leave the range of f64.
+pub const MAX_GRAVITY: f64 = 1e3;
+/// Largest cant base accepted [m]: rails are 1–2 m apart.
+pub const MAX_CANT_BASE: f64 = 10.0;
+/// Largest |coordinate| of the origin accepted [m]: projected survey
+/// coordinates are below 1e7 m; at 1e8 m an f64 still resolves 15 nm.
+pub const MAX_ABS_COORDINATE: f64 = 1e8;
+/// Largest |initial heading| accepted [rad].
+pub const MAX_ABS_HEADING: f64 = 1e3;
+
+/// Checks the settings against the documented limits; `Err` names the
+/// setting out of range (as in `[settings]`) and says what is expected.
+pub fn check_settings(settings: &Settings) -> Result<(), (&'static str, String)> {
+    let g = settings.gravity;
+    if !(g > 0.0 && g <= MAX_GRAVITY) {
+        return Err((
+            "gravity",
+            format!(
+                "gravity = {} m/s²: expected 0 < g ≤ {} m/s²",
+                format_f64(g),
+                format_f64(MAX_GRAVITY)
+            ),
+        ));
+    }
+    let b = settings.cant_base;
+    if !(b > 0.0 && b <= MAX_CANT_BASE) {
+        return Err((
+            "cant_base",
+            format!(
+                "cant_base = {} m: expected 0 < B ≤ {} m",
+                format_f64(b),
+                format_f64(MAX_CANT_BASE)
+            ),
+        ));
+    }
+    if !(settings.spacing > 0.0 && settings.spacing.is_finite()) {
+        return Err((
+            "spacing",
+            format!(
+                "spacing = {} m: expected a positive number of metres",
+                format_f64(settings.spacing)
+            ),
+        ));
+    }
+    if let Some(c) = settings
+        .origin
+        .iter()
+        .find(|c| c.is_nan() || c.abs() > MAX_ABS_COORDINATE)
+    {
+        return Err((
+            "origin",
+            format!(
+                "origin coordinate {} m: expected |x|, |y|, |z| ≤ {} m",
+                format_f64(*c),
+                format_f64(MAX_ABS_COORDINATE)
+            ),
+        ));
+    }
+    if settings.heading.is_nan() || settings.heading.abs() > MAX_ABS_HEADING {
+        return Err((
+            "heading",
+            format!(
+                "heading = {} rad: expected |ψ0| ≤ {} rad",
+                format_f64(settings.heading),
+                format_f64(MAX_ABS_HEADING)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks at least two points, s strictly increasing, |e| < B; the error names the offending row and column.
 pub fn check_points(
     file: &Path,
     points: &[TablePoint],
     settings: &Settings,
 ) -> Result<(), InputError> {
+    check_settings(settings).map_err(|(_, m)| InputError::new(file, 0, 0, m))?;
     if points.len() < 2 {
         let (line, column) = points
             .last()
@@ -44,7 +119,9 @@ pub fn check_points(
                 p.origin.s_column,
                 format!(
                     "s = {} m is not greater than s = {} m on line {}: s must be strictly increasing",
-                    p.s, prev.s, prev.origin.line
+                    format_f64(p.s),
+                    format_f64(prev.s),
+                    prev.origin.line
                 ),
             ));
         }
@@ -55,7 +132,11 @@ pub fn check_points(
                 file,
                 p.origin.line,
                 p.origin.s_column,
-                format!("s = {} m: expected |s| ≤ {MAX_ABS_S} m", p.s),
+                format!(
+                    "s = {} m: expected |s| ≤ {} m",
+                    format_f64(p.s),
+                    format_f64(MAX_ABS_S)
+                ),
             ));
         }
         if p.curvature.abs() > MAX_CURVATURE {
@@ -65,7 +146,7 @@ pub fn check_points(
                 p.origin.curvature_column,
                 format!(
                     "curvature {} 1/m: expected |C_H| ≤ {MAX_CURVATURE} 1/m (a radius of at least 0.1 m)",
-                    p.curvature
+                    format_f64(p.curvature)
                 ),
             ));
         }
@@ -76,24 +157,28 @@ pub fn check_points(
                 p.origin.superelevation_column,
                 format!(
                     "super-elevation {} m: expected |e| < cant base {} m",
-                    p.superelevation, settings.cant_base
+                    format_f64(p.superelevation),
+                    format_f64(settings.cant_base)
                 ),
             ));
         }
     }
-    let nodes: u64 = points
-        .windows(2)
-        .map(|w| crate::mesh::interval_count(w[1].s - w[0].s, settings.spacing) as u64)
-        .fold(1, u64::saturating_add);
-    if nodes > MAX_NODES {
+    // Counted in f64: a tiny spacing must give a count to print, not a saturated integer.
+    let nodes: f64 = 1.0
+        + points
+            .windows(2)
+            .map(|w| ((w[1].s - w[0].s) / settings.spacing).ceil())
+            .sum::<f64>();
+    if nodes > MAX_NODES as f64 {
         let last = points.last().expect("at least two points");
         return Err(InputError::new(
             file,
             last.origin.line,
             last.origin.s_column,
             format!(
-                "{nodes} nodes at spacing {} m: expected at most {MAX_NODES} (MCAP numbers messages with 32 bits); use a larger spacing",
-                settings.spacing
+                "{} nodes at spacing {} m: expected at most {MAX_NODES} (MCAP numbers messages with 32 bits); use a larger spacing",
+                if nodes < 1e15 { format!("{nodes:.0}") } else { format!("about {nodes:.2e}") },
+                format_f64(settings.spacing)
             ),
         ));
     }

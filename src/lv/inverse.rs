@@ -158,6 +158,9 @@ pub struct ClimbSample {
     pub spatial_limit: Option<f64>,
 }
 
+/// Most time steps of a prescribed climb: a million samples, some 400 MB of CSV.
+pub const MAX_STEPS: usize = 1_000_000;
+
 impl PrescribedClimb {
     /// Refuses parameters the inverse problem cannot use.
     pub fn check(&self) -> Result<(), Error> {
@@ -220,11 +223,16 @@ impl PrescribedClimb {
         }
     }
 
-    /// `steps + 1` equally spaced samples over [0, T].
+    /// `steps + 1` equally spaced samples over [0, T]; at most [`MAX_STEPS`] steps.
     pub fn run(&self, steps: usize) -> Result<Vec<ClimbSample>, Error> {
         self.check()?;
         if steps == 0 {
             return Err(Error::Usage("--steps must be at least 1".into()));
+        }
+        if steps > MAX_STEPS {
+            return Err(Error::Usage(format!(
+                "--steps {steps}: expected at most {MAX_STEPS} (a finer table than any plot or criterion needs)"
+            )));
         }
         Ok((0..=steps)
             .map(|i| self.sample(self.climb_time * i as f64 / steps as f64))

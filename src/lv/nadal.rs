@@ -192,6 +192,9 @@ impl ClimbVelocity {
     }
 }
 
+/// Most rows of a sweep, whatever the ranges multiply to.
+pub const MAX_SWEEP_ROWS: usize = 1_000_000;
+
 /// The rows of a sweep over every combination of `alphas` × `mus` × `speeds`
 /// (in that nesting order, α outermost). An empty `speeds` tabulates one row
 /// per (α, μ) without a speed.
@@ -207,7 +210,19 @@ pub fn sweep(
     } else {
         speeds.iter().copied().map(Some).collect()
     };
-    let mut rows = Vec::with_capacity(alphas.len() * mus.len() * speed_cases.len());
+    let count = alphas
+        .len()
+        .saturating_mul(mus.len())
+        .saturating_mul(speed_cases.len());
+    if count > MAX_SWEEP_ROWS {
+        return Err(Error::Usage(format!(
+            "the sweep has {} × {} × {} = {count} rows: expected at most {MAX_SWEEP_ROWS}; use coarser steps",
+            alphas.len(),
+            mus.len(),
+            speed_cases.len()
+        )));
+    }
+    let mut rows = Vec::with_capacity(count);
     for &alpha in alphas {
         let v_c = climb.at(alpha)?;
         for &mu in mus {

@@ -38,16 +38,7 @@ impl Table {
 /// Reads a CSV whose header must contain every name in `required`, may
 /// contain names in `optional`, and nothing else (a misspelt optional column
 /// would otherwise be silently ignored). Every field must be a finite number.
-pub fn read_table(
-    path: &Path,
-    required: &[&'static str],
-    optional: &[&'static str],
-) -> Result<Table, Error> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    read_table_from(file, path, required, optional)
-}
-
-/// [`read_table`] from any reader; `path` names the source in messages.
+/// `path` names the source in messages.
 pub fn read_table_from<R: std::io::Read>(
     reader: R,
     path: &Path,
@@ -101,6 +92,10 @@ pub fn read_table_from<R: std::io::Read>(
     let mut lines = Vec::new();
     for record in rdr.records() {
         let record = record.map_err(|e| csv_error(path, e))?;
+        // A line of spaces is a blank line, and blank lines are ignored.
+        if record.len() == 1 && record[0].is_empty() && headers.len() > 1 {
+            continue;
+        }
         let line = record.position().map_or(0, |p| p.line());
         if record.len() != headers.len() {
             return Err(err(

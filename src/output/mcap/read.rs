@@ -114,8 +114,8 @@ pub fn stream(
     path: &Path,
     on_message: impl FnMut(&str, u64, &[u8]) -> Result<(), String>,
 ) -> Result<McapSummary, Error> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    stream_from(path, file, on_message)
+    let file = crate::input::file::open_input(path)?;
+    stream_from(path, std::io::BufReader::new(file), on_message)
 }
 
 /// [`stream`] from any reader; `path` names the source in errors.
@@ -211,17 +211,27 @@ pub fn stream_from(
     Ok(summary)
 }
 
-/// Reads only the joint records of a trackprep MCAP file (node messages are counted, not decoded).
+/// Reads only the joint records of a trackprep MCAP file (node messages are
+/// counted, not decoded), checked with [`check_contents`] and in increasing s.
 pub fn read_joints(path: &Path) -> Result<(McapSummary, Vec<JointRow>), Error> {
-    let mut joints = Vec::new();
+    let mut joints: Vec<JointRow> = Vec::new();
     let summary = stream(path, |topic, _, data| {
         if topic == JOINTS_TOPIC {
             let value = serde_json::from_slice(data).map_err(|e| e.to_string())?;
-            joints.push(joint_from_json(&value)?);
+            let joint = joint_from_json(&value)?;
+            if let Some(prev) = joints.last() {
+                if joint.s <= prev.s {
+                    return Err(format!(
+                        "s = {} m does not follow the previous joint's s = {} m: joints must be in increasing s",
+                        joint.s, prev.s
+                    ));
+                }
+            }
+            joints.push(joint);
         }
         Ok(())
     })?;
-    require_nodes_channel(path, &summary)?;
+    check_contents(path, &summary)?;
     Ok((summary, joints))
 }
 
@@ -237,6 +247,64 @@ pub fn require_nodes_channel(path: &Path, summary: &McapSummary) -> Result<(), E
         format!("no {NODES_TOPIC} channel: expected an MCAP file written by trackprep build --format mcap"),
     )
     .into())
+}
+
+/// Checks what a trackprep MCAP file holds against its own `trackprep`
+/// metadata: the node and joint channels are there, and each has as many
+/// messages as the metadata says (`nodes`, `joints`; files without those
+/// keys give `points`, and a table of n points has n − 2 joints).
+pub fn check_contents(path: &Path, summary: &McapSummary) -> Result<(), Error> {
+    require_nodes_channel(path, summary)?;
+    let bad = |m: String| -> Error { InputError::new(path, 0, 0, m).into() };
+    let count = |topic: &str| {
+        summary
+            .channels
+            .iter()
+            .find(|c| c.topic == topic)
+            .map(|c| c.messages)
+    };
+    let joints = count(JOINTS_TOPIC).ok_or_else(|| {
+        bad(format!(
+            "no {JOINTS_TOPIC} channel: the file is not a whole trackprep MCAP file"
+        ))
+    })?;
+    let nodes = count(NODES_TOPIC).unwrap_or(0);
+    let number = |key: &str| -> Result<Option<u64>, Error> {
+        match summary.run(key) {
+            None => Ok(None),
+            Some(v) => v.parse::<u64>().map(Some).map_err(|_| {
+                bad(format!(
+                    "metadata `{key}` = `{}` is not a count",
+                    crate::error::excerpt(v)
+                ))
+            }),
+        }
+    };
+    if summary.run("name").is_none() {
+        return Err(bad(format!(
+            "no `{}` metadata record: expected an MCAP file written by trackprep build --format mcap",
+            super::METADATA_NAME
+        )));
+    }
+    if let Some(expected) = number("nodes")? {
+        if nodes != expected {
+            return Err(bad(format!(
+                "{nodes} node messages, but the file's metadata says {expected}: the file is damaged"
+            )));
+        }
+    }
+    let expected_joints = match number("joints")? {
+        Some(j) => Some(j),
+        None => number("points")?.map(|p| p.saturating_sub(2)),
+    };
+    if let Some(expected) = expected_joints {
+        if joints != expected {
+            return Err(bad(format!(
+                "{joints} joint messages, but the file's metadata says {expected}: the file is damaged"
+            )));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

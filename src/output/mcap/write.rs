@@ -8,9 +8,9 @@ use super::{
 use crate::error::Error;
 use crate::input::TrackInput;
 use crate::mesh::{Mesh, Node};
-use crate::output::atomic::TempWriter;
 use crate::output::columns::NODE_COLUMNS;
 use crate::output::number::format_f64;
+use crate::output::TempWriter;
 use crate::report::JointRow;
 use mcap::records::{MessageHeader, Metadata};
 use rayon::prelude::*;
@@ -181,9 +181,13 @@ pub fn write_mcap(
     let frenet_ch = w
         .add_channel(poses_schema, FRENET_FRAMES_TOPIC, "json", &BTreeMap::new())
         .map_err(err)?;
+    let mut metadata = run_metadata(input);
+    // The counts let a reader tell a whole file from one that lost records.
+    metadata.insert("nodes".into(), mesh.len().to_string());
+    metadata.insert("joints".into(), joints.len().to_string());
     w.write_metadata(&Metadata {
         name: METADATA_NAME.into(),
-        metadata: run_metadata(input),
+        metadata,
     })
     .map_err(err)?;
 

@@ -1,0 +1,244 @@
+//! Opening the files a run reads, with the limits that keep a hostile input
+//! from exhausting memory: folders and devices are refused (`/dev/zero` is
+//! never read "until it ends"), whole-file reads stop at [`MAX_INPUT_BYTES`],
+//! and line-oriented readers at [`MAX_LINE_BYTES`] per line.
+
+use crate::error::{Error, InputError};
+use std::fs::File;
+use std::io::{self, BufRead, Read};
+use std::path::Path;
+
+/// Largest input file read whole [bytes]: 1 GiB, some 20 million table rows.
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// Longest line accepted in a CSV input [bytes]; a segment-table row is under 200.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Opens `path` for reading: a regular file, a pipe or a socket; a folder or a
+/// device is refused with a message naming it.
+pub fn open_input(path: &Path) -> Result<File, Error> {
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let kind = file.metadata().map_err(|e| Error::io(path, e))?.file_type();
+    if kind.is_dir() {
+        return Err(InputError::new(path, 0, 0, "is a folder: expected a file").into());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_char_device() || kind.is_block_device() {
+            return Err(InputError::new(
+                path,
+                0,
+                0,
+                "is a device, not a file: expected a regular file (or a pipe)",
+            )
+            .into());
+        }
+    }
+    Ok(file)
+}
+
+/// A reader that fails, instead of reading on, once more than `limit` bytes came through.
+#[derive(Debug)]
+pub struct Capped<R> {
+    inner: R,
+    left: u64,
+    limit: u64,
+}
+
+impl<R: Read> Capped<R> {
+    /// `inner`, refused beyond `limit` bytes.
+    pub fn new(inner: R, limit: u64) -> Self {
+        Capped {
+            inner,
+            left: limit,
+            limit,
+        }
+    }
+}
+
+/// The error a [`Capped`] reader returns past its limit.
+fn too_large(limit: u64) -> io::Error {
+    io::Error::new(
+        io::ErrorKind::FileTooLarge,
+        format!("larger than {}: refused", human_bytes(limit)),
+    )
+}
+
+impl<R: Read> Read for Capped<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        if self.left == 0 {
+            // One byte more than the limit tells "exactly at the limit" from "over it".
+            let mut probe = [0u8; 1];
+            return match self.inner.read(&mut probe)? {
+                0 => Ok(0),
+                _ => Err(too_large(self.limit)),
+            };
+        }
+        let want = buf.len().min(self.left.min(usize::MAX as u64) as usize);
+        let n = self.inner.read(&mut buf[..want])?;
+        self.left -= n as u64;
+        Ok(n)
+    }
+}
+
+/// `n` bytes for people: `1 GiB`, `64 KiB`, `123 bytes`.
+pub fn human_bytes(n: u64) -> String {
+    match n {
+        n if n >= 1 << 30 && n % (1 << 30) == 0 => format!("{} GiB", n >> 30),
+        n if n >= 1 << 20 && n % (1 << 20) == 0 => format!("{} MiB", n >> 20),
+        n if n >= 1 << 10 && n % (1 << 10) == 0 => format!("{} KiB", n >> 10),
+        n => format!("{n} bytes"),
+    }
+}
+
+/// Opens `path` with [`open_input`] and caps it at [`MAX_INPUT_BYTES`].
+pub fn open_capped(path: &Path) -> Result<Capped<File>, Error> {
+    let file = open_input(path)?;
+    if let Ok(meta) = file.metadata() {
+        if meta.is_file() && meta.len() > MAX_INPUT_BYTES {
+            return Err(InputError::new(
+                path,
+                0,
+                0,
+                format!(
+                    "{} bytes: expected at most {} (the input limit)",
+                    meta.len(),
+                    human_bytes(MAX_INPUT_BYTES)
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(Capped::new(file, MAX_INPUT_BYTES))
+}
+
+/// Reads a whole input file as text, within [`MAX_INPUT_BYTES`] and with no
+/// line longer than [`MAX_LINE_BYTES`]; a file that is not UTF-8 is an input
+/// error naming the line and column, not an I/O error.
+pub fn read_text(path: &Path) -> Result<String, Error> {
+    let mut bytes = Vec::new();
+    open_capped(path)?
+        .read_to_end(&mut bytes)
+        .map_err(|e| size_error(path, e))?;
+    check_line_lengths(path, &bytes)?;
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.into_bytes()[..offset]).into_owned();
+        let (line, column) = super::line_column(&text, offset);
+        InputError::new(
+            path,
+            line,
+            column,
+            "not UTF-8 text: expected a text file (a CSV segment table or a TOML track file)",
+        )
+        .into()
+    })
+}
+
+/// An I/O error while reading `path`, or the input limit as an input error.
+fn size_error(path: &Path, e: io::Error) -> Error {
+    if e.kind() == io::ErrorKind::FileTooLarge {
+        InputError::new(
+            path,
+            0,
+            0,
+            format!(
+                "{e}: expected at most {} (the input limit)",
+                human_bytes(MAX_INPUT_BYTES)
+            ),
+        )
+        .into()
+    } else {
+        Error::io(path, e)
+    }
+}
+
+/// An error at the first line of `bytes` longer than [`MAX_LINE_BYTES`].
+fn check_line_lengths(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    for (line, piece) in (1u64..).zip(bytes.split(|&b| b == b'\n')) {
+        if piece.len() > MAX_LINE_BYTES {
+            return Err(long_line(path, line));
+        }
+    }
+    Ok(())
+}
+
+fn long_line(path: &Path, line: u64) -> Error {
+    InputError::new(
+        path,
+        line,
+        0,
+        format!(
+            "line longer than {}: expected rows of a CSV table",
+            human_bytes(MAX_LINE_BYTES as u64)
+        ),
+    )
+    .into()
+}
+
+/// Reads one line (with its `\n`) into `buf`, which is cleared first; `Ok(false)`
+/// at the end of the input. A line longer than [`MAX_LINE_BYTES`] is an input
+/// error at `line`, found without holding more than that many bytes.
+pub fn read_line_bounded(
+    reader: &mut impl BufRead,
+    buf: &mut Vec<u8>,
+    path: &Path,
+    line: u64,
+) -> Result<bool, Error> {
+    buf.clear();
+    let mut limited = reader.take(MAX_LINE_BYTES as u64 + 1);
+    let n = limited
+        .read_until(b'\n', buf)
+        .map_err(|e| size_error(path, e))?;
+    if n > MAX_LINE_BYTES && buf.last() != Some(&b'\n') {
+        return Err(long_line(path, line));
+    }
+    Ok(n > 0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_capped_reader_fails_past_its_limit_and_not_at_it() {
+        let mut exact = Vec::new();
+        Capped::new(&b"12345"[..], 5)
+            .read_to_end(&mut exact)
+            .unwrap();
+        assert_eq!(exact, b"12345");
+        let err = Capped::new(&b"123456"[..], 5)
+            .read_to_end(&mut Vec::new())
+            .unwrap_err();
+        assert_eq!(err.kind(), io::ErrorKind::FileTooLarge);
+        assert!(err.to_string().contains("larger than 5 bytes"), "{err}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_and_folders_are_refused() {
+        let e = open_input(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("is a device"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let e = open_input(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("is a folder"), "{e}");
+    }
+
+    #[test]
+    fn long_lines_are_refused_with_their_line_number() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        let mut text = b"s,curvature,superelevation\n0,0,0\n".to_vec();
+        text.extend(std::iter::repeat_n(b'1', MAX_LINE_BYTES + 1));
+        std::fs::write(&path, &text).unwrap();
+        let e = read_text(&path).unwrap_err().to_string();
+        assert!(e.contains("t.csv:3: line longer than 1 MiB"), "{e}");
+        let mut reader = io::BufReader::new(&text[..]);
+        let mut buf = Vec::new();
+        assert!(read_line_bounded(&mut reader, &mut buf, &path, 1).unwrap());
+        assert!(read_line_bounded(&mut reader, &mut buf, &path, 2).unwrap());
+        let e = read_line_bounded(&mut reader, &mut buf, &path, 3).unwrap_err();
+        assert!(e.to_string().contains(":3: line longer"), "{e}");
+    }
+}

@@ -1,0 +1,386 @@
+//! The outputs of one run, written as a set: every file is produced to a
+//! temporary file beside its target first, and only when all of them are
+//! complete and synced are they renamed into place. A run that fails at any
+//! point leaves every previous output as it was and no temporary file behind.
+//!
+//! Two further rules hold for every set:
+//! - an output never replaces a file the same run reads (its inputs are
+//!   named when the set is made, and compared by identity, not by name);
+//! - a run holds an advisory lock on the output folder while it writes, so
+//!   two runs writing the same folder take turns instead of interleaving
+//!   their files (the second waits, and says so on standard error).
+
+use crate::error::Error;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use tempfile::NamedTempFile;
+
+/// The buffered temporary file a writer fills; it can seek (MCAP needs to).
+pub type TempWriter = BufWriter<NamedTempFile>;
+
+/// An advisory lock on an output folder, held until dropped.
+///
+/// The lock is taken on the folder itself (an `flock` of its descriptor), so
+/// it leaves no lock file behind. It is per open descriptor: one lock per
+/// folder and run, shared by everything the run writes there.
+#[derive(Debug)]
+pub struct OutputLock {
+    dir: PathBuf,
+    _handle: File,
+}
+
+impl OutputLock {
+    /// Creates `dir` if needed and locks it, waiting for another run that holds it.
+    pub fn acquire(dir: &Path) -> Result<OutputLock, Error> {
+        // An empty folder name is the current folder, and stays empty in the paths written.
+        let fs_dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        match std::fs::metadata(fs_dir) {
+            Ok(m) if !m.is_dir() => {
+                return Err(Error::Usage(format!(
+                    "{}: is not a folder: the output folder must be a folder (or a path that does not exist yet)",
+                    fs_dir.display()
+                )))
+            }
+            Ok(_) => {}
+            Err(_) => std::fs::create_dir_all(fs_dir).map_err(|e| Error::io(fs_dir, e))?,
+        }
+        let handle = lock_handle(fs_dir)?;
+        match handle.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "trackprep: waiting for another run writing to {}",
+                    fs_dir.display()
+                );
+                handle.lock().map_err(|e| Error::io(fs_dir, e))?;
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(Error::io(fs_dir, e)),
+        }
+        Ok(OutputLock {
+            dir: dir.to_path_buf(),
+            _handle: handle,
+        })
+    }
+
+    /// The locked folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+}
+
+#[cfg(unix)]
+fn lock_handle(dir: &Path) -> Result<File, Error> {
+    File::open(dir).map_err(|e| Error::io(dir, e))
+}
+
+#[cfg(not(unix))]
+fn lock_handle(dir: &Path) -> Result<File, Error> {
+    // Folders cannot be opened as files here: lock a hidden file inside instead.
+    let path = dir.join(".trackprep.lock");
+    std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| Error::io(&path, e))
+}
+
+/// The identity of an existing file: device and inode where there are such,
+/// else its canonical path.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum FileId {
+    #[cfg(unix)]
+    Inode(u64, u64),
+    #[cfg_attr(unix, allow(dead_code))]
+    Path(PathBuf),
+}
+
+impl FileId {
+    fn of(path: &Path) -> Option<FileId> {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            let m = std::fs::metadata(path).ok()?;
+            Some(FileId::Inode(m.dev(), m.ino()))
+        }
+        #[cfg(not(unix))]
+        {
+            path.canonicalize().ok().map(FileId::Path)
+        }
+    }
+}
+
+/// The files a run reads; no output may replace one of them.
+#[derive(Debug, Clone, Default)]
+pub struct Inputs {
+    files: Vec<(PathBuf, FileId)>,
+}
+
+impl Inputs {
+    /// No inputs.
+    pub fn new() -> Inputs {
+        Inputs::default()
+    }
+
+    /// The inputs `paths` (those that do not exist are not inputs and are skipped).
+    pub fn of<P: AsRef<Path>>(paths: impl IntoIterator<Item = P>) -> Inputs {
+        let mut inputs = Inputs::new();
+        for p in paths {
+            inputs.add(p.as_ref());
+        }
+        inputs
+    }
+
+    /// Adds `path` as an input.
+    pub fn add(&mut self, path: &Path) {
+        if let Some(id) = FileId::of(path) {
+            if !self.files.iter().any(|(_, known)| *known == id) {
+                self.files.push((path.to_path_buf(), id));
+            }
+        }
+    }
+
+    /// The input that `output` is (the same file, by identity), if any.
+    pub fn find(&self, output: &Path) -> Option<&Path> {
+        let id = FileId::of(output)?;
+        self.files
+            .iter()
+            .find(|(_, known)| *known == id)
+            .map(|(p, _)| p.as_path())
+    }
+
+    /// An error if writing `output` would replace one of the inputs.
+    pub fn check(&self, output: &Path) -> Result<(), Error> {
+        match self.find(output) {
+            None => Ok(()),
+            Some(input) => Err(Error::Usage(format!(
+                "{}: this output would replace {}, which this run reads: choose another --out folder (or rename the input)",
+                output.display(),
+                input.display()
+            ))),
+        }
+    }
+}
+
+/// A file written to its temporary name, waiting for the set to commit.
+#[derive(Debug)]
+struct Staged {
+    temp: NamedTempFile,
+    path: PathBuf,
+}
+
+/// The outputs of a run, staged to temporary files and renamed together by [`OutputSet::commit`].
+///
+/// Dropping a set without committing removes its temporary files and leaves
+/// the targets untouched.
+#[derive(Debug)]
+pub struct OutputSet<'a> {
+    lock: &'a OutputLock,
+    inputs: &'a Inputs,
+    staged: Vec<Staged>,
+}
+
+impl<'a> OutputSet<'a> {
+    /// A set writing into the folder `lock` holds, that must not replace any of `inputs`.
+    pub fn new(lock: &'a OutputLock, inputs: &'a Inputs) -> OutputSet<'a> {
+        OutputSet {
+            lock,
+            inputs,
+            staged: Vec::new(),
+        }
+    }
+
+    /// The folder the set writes into.
+    pub fn dir(&self) -> &Path {
+        self.lock.dir()
+    }
+
+    /// The path of output file `name` in the set's folder.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.lock.dir().join(name)
+    }
+
+    /// An error if `path` may not be written by this set: it is one of the
+    /// inputs, a folder, or outside the locked folder.
+    pub fn check(&self, path: &Path) -> Result<(), Error> {
+        self.inputs.check(path)?;
+        if path.is_dir() {
+            return Err(Error::Usage(format!(
+                "{}: is a folder: cannot write an output file there",
+                path.display()
+            )));
+        }
+        if path.parent() != Some(self.lock.dir()) {
+            return Err(Error::Usage(format!(
+                "{}: not in the locked output folder {}",
+                path.display(),
+                self.lock.dir().display()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Writes `path` (in the set's folder) to a temporary file with `write`, synced,
+    /// to be renamed over `path` at [`OutputSet::commit`].
+    pub fn stage<T>(
+        &mut self,
+        path: &Path,
+        write: impl FnOnce(&mut TempWriter) -> Result<T, Error>,
+    ) -> Result<T, Error> {
+        self.check(path)?;
+        let temp = temp_beside(path)?;
+        let mut writer = BufWriter::with_capacity(1 << 20, temp);
+        let value = write(&mut writer)?;
+        let temp = writer
+            .into_inner()
+            .map_err(|e| Error::io(path, e.into_error()))?;
+        temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
+        self.staged.push(Staged {
+            temp,
+            path: path.to_path_buf(),
+        });
+        Ok(value)
+    }
+
+    /// [`OutputSet::stage`] for writers of plain bytes.
+    pub fn stage_bytes(&mut self, path: &Path, bytes: &[u8]) -> Result<(), Error> {
+        self.stage(path, |w| w.write_all(bytes).map_err(|e| Error::io(path, e)))
+    }
+
+    /// Renames every staged file over its target, in the order staged, and
+    /// returns the paths. The inputs are checked once more first, in case a
+    /// file appeared under an output's name while the set was written.
+    pub fn commit(self) -> Result<Vec<PathBuf>, Error> {
+        for s in &self.staged {
+            self.inputs.check(&s.path)?;
+        }
+        let mut written = Vec::with_capacity(self.staged.len());
+        for Staged { temp, path } in self.staged {
+            temp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
+            written.push(path);
+        }
+        sync_dir(match self.lock.dir() {
+            d if d.as_os_str().is_empty() => Path::new("."),
+            d => d,
+        });
+        Ok(written)
+    }
+}
+
+/// A temporary file in the folder of `path`, hidden, named after it, with the
+/// usual 0666-minus-umask mode rather than a temporary file's 0600.
+pub(crate) fn temp_beside(path: &Path) -> Result<NamedTempFile, Error> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    builder.tempfile_in(dir).map_err(|e| Error::io(path, e))
+}
+
+/// Syncs a folder so the renames in it survive a power cut; best effort, as
+/// not every file system supports it.
+fn sync_dir(dir: &Path) {
+    #[cfg(unix)]
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn nothing_is_replaced_until_every_file_is_staged() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+        std::fs::write(&a, "old a").unwrap();
+        std::fs::write(&b, "old b").unwrap();
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let none = Inputs::new();
+        let mut set = OutputSet::new(&lock, &none);
+        set.stage_bytes(&a, b"new a").unwrap();
+        let err = set
+            .stage(&b, |_| {
+                Err::<(), _>(Error::Usage("second file failed".into()))
+            })
+            .unwrap_err();
+        assert!(err.to_string().contains("second file failed"));
+        drop(set);
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "old b");
+        assert_eq!(names(dir.path()), ["a.csv", "b.csv"]);
+
+        let mut set = OutputSet::new(&lock, &none);
+        set.stage_bytes(&a, b"new a").unwrap();
+        set.stage_bytes(&b, b"new b").unwrap();
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
+        assert_eq!(set.commit().unwrap(), vec![a.clone(), b.clone()]);
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
+        assert_eq!(names(dir.path()), ["a.csv", "b.csv"]);
+    }
+
+    #[test]
+    fn an_output_may_not_replace_an_input_even_by_another_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("t.csv");
+        std::fs::write(&input, "s,curvature,superelevation\n").unwrap();
+        let alias = dir.path().join("t.nodes.csv");
+        std::fs::hard_link(&input, &alias).unwrap();
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let inputs = Inputs::of([&input]);
+        let mut set = OutputSet::new(&lock, &inputs);
+        let err = set.stage_bytes(&alias, b"nodes").unwrap_err().to_string();
+        assert!(err.contains("which this run reads"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(&input).unwrap(),
+            "s,curvature,superelevation\n"
+        );
+    }
+
+    #[test]
+    fn a_file_is_not_an_output_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("f");
+        std::fs::write(&file, "x").unwrap();
+        let err = OutputLock::acquire(&file).unwrap_err().to_string();
+        assert!(err.contains("is not a folder"), "{err}");
+    }
+
+    #[test]
+    fn the_lock_is_exclusive_between_handles() {
+        let dir = tempfile::tempdir().unwrap();
+        let _held = OutputLock::acquire(dir.path()).unwrap();
+        let other = lock_handle(dir.path()).unwrap();
+        assert!(matches!(
+            other.try_lock(),
+            Err(std::fs::TryLockError::WouldBlock)
+        ));
+    }
+}
