@@ -83,6 +83,7 @@ fn sigkill_mid_write_keeps_the_previous_file_whole() {
 #[test]
 fn a_write_error_mid_file_is_reported_and_leaves_nothing() {
     // A file-size limit makes writes fail part way, as a full disk does (EFBIG instead of ENOSPC).
+    // SIGXFSZ is left at its default, which ends a process: trackprep must turn it into the error.
     let dir = tempfile::tempdir().unwrap();
     let input = big_table(dir.path());
     let out = dir.path().join("out");
@@ -96,7 +97,7 @@ fn a_write_error_mid_file_is_reported_and_leaves_nothing() {
     // SAFETY: only async-signal-safe calls between fork and exec.
     unsafe {
         cmd.pre_exec(|| {
-            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            libc::signal(libc::SIGXFSZ, libc::SIG_DFL);
             let limit = libc::rlimit {
                 rlim_cur: 1 << 20,
                 rlim_max: 1 << 20,

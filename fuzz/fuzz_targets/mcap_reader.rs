@@ -6,8 +6,9 @@ use std::path::Path;
 use trackprep::output::mcap::records::{joint_from_json, NodeRecord};
 
 fuzz_target!(|data: &[u8]| {
-    let _ = trackprep::output::mcap::read::stream_from(
-        Path::new("fuzz.mcap"),
+    let path = Path::new("fuzz.mcap");
+    let summary = trackprep::output::mcap::read::stream_from(
+        path,
         data,
         |topic, _, msg| {
             match topic {
@@ -23,4 +24,8 @@ fuzz_target!(|data: &[u8]| {
             Ok(())
         },
     );
+    // The checks of a file's contents against its own metadata, on whatever was read.
+    if let Ok(summary) = summary {
+        let _ = trackprep::output::mcap::read::check_contents(path, &summary);
+    }
 });

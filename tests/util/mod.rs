@@ -1,0 +1,62 @@
+//! Helpers shared by the end-to-end tests: the binary, the shipped data, and
+//! what a folder holds. Each test file includes it with `mod util;`.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// The `trackprep` binary built for these tests.
+pub fn trackprep() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("trackprep").unwrap()
+}
+
+/// The `trackprep` binary as a plain process, for tests that spawn, pipe or limit it.
+pub fn trackprep_process() -> std::process::Command {
+    use assert_cmd::cargo::CommandCargoExt;
+    std::process::Command::cargo_bin("trackprep").unwrap()
+}
+
+/// A file shipped in `data/`.
+pub fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join(name)
+}
+
+/// The names in `dir`, sorted.
+pub fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// The hidden temporary files a write leaves while it runs (and must not leave after).
+pub fn temporaries(dir: &Path) -> Vec<String> {
+    files_in(dir)
+        .into_iter()
+        .filter(|n| n.starts_with('.') && n.ends_with(".tmp"))
+        .collect()
+}
+
+/// The text of a file.
+pub fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Writes `text` to `dir/name` and returns the path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Standard error of a finished command, as text.
+pub fn stderr(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The first reference example as a bare CSV segment table.
+pub const TABLE1_CSV: &str = "s,curvature,superelevation,theta\n\
+0,0,0,0\n30.48,0,0,0\n45.72,0.00286,0.0381,0.005\n76.2,0.00286,0.0381,0.005\n";
