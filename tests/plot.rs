@@ -7,6 +7,9 @@ use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 use trackprep::geometry::Track;
 use trackprep::input::{read_track, SettingsOverride};
+use trackprep::mesh::Mesh;
+use trackprep::output::mcap::records::NodeRecord;
+use trackprep::plot::thin::{MAX_JOINTS, MAX_RECORDS, MAX_RUNS};
 use trackprep::plot::{
     render_png, render_svg, FigureId, PanelFrame, PlotData, RenderOptions, Theme,
 };
@@ -432,4 +435,260 @@ fn bad_input_exits_2_and_writes_nothing() {
         !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
         "no images written"
     );
+}
+
+/// Table 1 meshed at `spacing`.
+fn table1_at(spacing: f64) -> PlotData {
+    let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
+    PlotData::from_track(&input.name, &Track::new(&input), spacing)
+}
+
+/// A table of `points` points 1 m apart whose C_H goes a, a, b, b, a, …: curves and spirals in turn.
+fn alternating_table(dir: &Path, points: usize) -> std::path::PathBuf {
+    let mut text = String::from("s,curvature,superelevation\n");
+    for i in 0..points {
+        let (c, e) = if (i / 2) % 2 == 0 {
+            (0.001, 0.05)
+        } else {
+            (0.002, 0.1)
+        };
+        text.push_str(&format!("{i},{c},{e}\n"));
+    }
+    let path = dir.join("alternating.csv");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The pixel points of `svg`'s polylines in `color` inside `frame`, as data points.
+fn lines_in(svg: &str, color: &str, frame: &PanelFrame) -> Vec<Vec<(f64, f64)>> {
+    polylines(svg, color)
+        .into_iter()
+        .filter(|l| l.iter().all(|&(x, y)| frame.contains(x, y)))
+        .map(|l| l.into_iter().map(|(x, y)| frame.to_data(x, y)).collect())
+        .collect()
+}
+
+#[test]
+fn a_long_track_keeps_a_bounded_number_of_points_and_every_extreme() {
+    // 304,801 nodes: far more than a figure can show.
+    let big = table1_at(2.5e-4);
+    assert_eq!(big.node_count, 304_801);
+    assert_eq!((big.segment_count, big.joint_count), (3, 2));
+    assert_eq!((big.runs.len(), big.joints.len()), (3, 2));
+    assert!(big.sample_count() <= MAX_RECORDS, "{}", big.sample_count());
+    // Each run still starts at its right-hand and ends at its left-hand limits.
+    let ends = [(0.0, 30.48), (30.48, 45.72), (45.72, 76.2)];
+    for (run, (a, b)) in big.runs.iter().zip(ends) {
+        assert!((run.samples[0].s - a).abs() < 1e-9);
+        assert!((run.samples.last().unwrap().s - b).abs() < 1e-9);
+    }
+    // The axes, set by each quantity's extremes, are those of the 1 m mesh
+    // (the extremes lie at the joints and ends, nodes of both meshes).
+    let small = table1();
+    let options = RenderOptions::default();
+    for figure in [FigureId::Fig5, FigureId::Fig8] {
+        let a = render_svg(figure, &big, &options).unwrap();
+        let b = render_svg(figure, &small, &options).unwrap();
+        for (fa, fb) in a.panels.iter().zip(&b.panels) {
+            let span = fb.y_range.1 - fb.y_range.0;
+            assert!(
+                (fa.y_range.0 - fb.y_range.0).abs() <= 1e-6 * span,
+                "{figure:?}"
+            );
+            assert!(
+                (fa.y_range.1 - fb.y_range.1).abs() <= 1e-6 * span,
+                "{figure:?}"
+            );
+        }
+        assert!(
+            a.bytes.len() < 200_000,
+            "{figure:?}: {} bytes",
+            a.bytes.len()
+        );
+    }
+    // The spiral's φ still runs from −π/2 to −0.1142, with breaks at the joints.
+    let rendered = render_svg(FigureId::Fig5, &big, &options).unwrap();
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    let frame = rendered.panels[2];
+    let (dx, dy) = per_pixel(&frame);
+    let lines = lines_in(&svg, &hex(Theme::Light.colors().palette[0]), &frame);
+    assert_eq!(lines.len(), 3);
+    let (s_first, v_first) = lines[1][0];
+    let (s_last, v_last) = *lines[1].last().unwrap();
+    assert!((s_first - 30.48).abs() <= 1.5 * dx && (v_first + FRAC_PI_2).abs() <= 1.5 * dy);
+    assert!((s_last - 45.72).abs() <= 1.5 * dx && (v_last + 0.1142).abs() <= 1.5 * dy);
+}
+
+#[test]
+fn a_one_node_spike_in_a_long_node_stream_stays_visible() {
+    let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
+    let track = Track::new(&input);
+    let mesh = Mesh::new(&track, 1e-3);
+    assert!(mesh.len() > MAX_RECORDS);
+    let spike = 50_001;
+    let records = mesh.iter().enumerate().map(|(i, n)| {
+        let mut r = NodeRecord::from(&n);
+        if i == spike {
+            r.phi_frenet = 2.0;
+        }
+        r
+    });
+    let data = PlotData::from_records("spike", records, None);
+    assert_eq!(data.node_count, mesh.len());
+    assert!(data.sample_count() <= MAX_RECORDS);
+    let rendered = render_svg(FigureId::Fig5, &data, &RenderOptions::default()).unwrap();
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    let frame = rendered.panels[2];
+    let (_, dy) = per_pixel(&frame);
+    assert!(frame.y_range.1 > 2.0);
+    let top = lines_in(&svg, &hex(Theme::Light.colors().palette[0]), &frame)
+        .into_iter()
+        .flatten()
+        .map(|(_, v)| v)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!((top - 2.0).abs() <= 1.5 * dy, "highest drawn φ {top}");
+}
+
+#[test]
+fn a_track_with_many_joints_draws_bounded_lines_marks_and_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = alternating_table(dir.path(), 20_001);
+    let input = read_track(&table, &SettingsOverride::default()).unwrap();
+    let data = PlotData::from_track("alternating", &Track::new(&input), 1.0);
+    assert_eq!(
+        (data.node_count, data.segment_count, data.joint_count),
+        (20_001, 20_000, 19_999)
+    );
+    assert!(data.runs.len() <= MAX_RUNS, "{} runs", data.runs.len());
+    assert!(
+        data.joints.len() <= MAX_JOINTS,
+        "{} marks",
+        data.joints.len()
+    );
+    assert!(data.sample_count() <= MAX_RECORDS);
+    // Merged runs follow each other and cover every segment.
+    assert_eq!(data.runs[0].segment, 0);
+    assert_eq!(data.runs.last().unwrap().last_segment, 19_999);
+    assert!(data
+        .runs
+        .windows(2)
+        .all(|w| w[0].last_segment + 1 == w[1].segment));
+    for (figure, options) in [
+        (FigureId::Fig5, RenderOptions::default()),
+        (FigureId::Fig9, RenderOptions::default()),
+        (FigureId::Plan, RenderOptions::default()),
+        (
+            FigureId::Fig8,
+            RenderOptions {
+                width: 8000,
+                height: 8000,
+                theme: Theme::Dark,
+            },
+        ),
+    ] {
+        let rendered = render_svg(figure, &data, &options).unwrap();
+        let svg = String::from_utf8(rendered.bytes).unwrap();
+        assert_eq!(svg_size(&svg), (options.width, options.height));
+        let bound = 1_000 * options.width as usize; // 1.2 MB at the default width
+        assert!(svg.len() < bound, "{figure:?}: {} bytes", svg.len());
+    }
+    // The φ_t panel spans both bank angles: asin(0.05/1.5) and asin(0.1/1.5).
+    let rendered = render_svg(FigureId::Fig5, &data, &RenderOptions::default()).unwrap();
+    let (lo, hi) = rendered.panels[2].y_range;
+    assert!(lo < (0.05f64 / 1.5).asin() && hi > (0.1f64 / 1.5).asin());
+    // No jump markers (circles) where the joints cannot be told apart.
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    assert!(!svg.contains("<circle"), "jump markers drawn");
+    assert!(svg.contains("19999 joints: jumps not marked"));
+}
+
+#[test]
+fn a_node_file_with_many_joints_plots_as_its_track() {
+    // 3,000 joints and 75,026 nodes: runs are merged and records thinned on both paths.
+    let dir = tempfile::tempdir().unwrap();
+    let table = alternating_table(dir.path(), 3_002);
+    trackprep()
+        .arg("build")
+        .arg(&table)
+        .args(["--spacing", "0.04", "--quiet", "--out"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let nodes = dir.path().join("alternating.nodes.csv");
+    let from_file = PlotData::from_node_file(
+        &nodes,
+        Some(dir.path().join("alternating.joints.csv").as_path()),
+    )
+    .unwrap();
+    let input = read_track(&table, &SettingsOverride::default()).unwrap();
+    let from_track = PlotData::from_track("alternating", &Track::new(&input), 0.04);
+    assert_eq!(from_file.node_count, from_track.node_count);
+    assert_eq!(from_file.joint_count, 3_000);
+    assert!(from_file.left_limits);
+    assert!(from_file.runs.len() <= MAX_RUNS);
+    assert!(from_file.sample_count() <= MAX_RECORDS);
+    for figure in [FigureId::Fig8, FigureId::Plan] {
+        let a = render_svg(figure, &from_file, &RenderOptions::default()).unwrap();
+        let b = render_svg(figure, &from_track, &RenderOptions::default()).unwrap();
+        assert!(a.bytes == b.bytes, "{figure:?} differs");
+    }
+}
+
+#[test]
+fn a_quantity_undefined_at_every_other_node_still_makes_a_small_file() {
+    // A hostile node file: a line broken at every node would be one SVG element per node.
+    let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
+    let track = Track::new(&input);
+    let mesh = Mesh::new(&track, 1e-3);
+    let records = mesh.iter().enumerate().map(|(i, n)| {
+        let mut r = NodeRecord::from(&n);
+        if i % 2 == 1 {
+            r.balance_speed_track = None;
+        }
+        r
+    });
+    let data = PlotData::from_records("gaps", records, None);
+    let rendered = render_svg(FigureId::Fig9, &data, &RenderOptions::default()).unwrap();
+    assert!(
+        rendered.bytes.len() < 300_000,
+        "{} bytes",
+        rendered.bytes.len()
+    );
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    // The track speed is still drawn along the spiral and the curve.
+    let frame = rendered.panels[1];
+    let lines = lines_in(&svg, &hex(Theme::Light.colors().palette[2]), &frame);
+    let drawn: f64 = lines.iter().map(|l| l.last().unwrap().0 - l[0].0).sum();
+    assert!(
+        drawn > 0.9 * (76.2 - 30.48),
+        "track speed drawn over {drawn} m"
+    );
+}
+
+#[test]
+fn a_damaged_joints_report_beside_a_node_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    trackprep()
+        .args(["build", "data/table1.toml", "--quiet", "--out"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    // The report is read row by row: a bad last row is still found.
+    let report = dir.path().join("table1.joints.csv");
+    let text = std::fs::read_to_string(&report).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut fields: Vec<&str> = lines[2].split(',').collect();
+    fields[1] = "x";
+    lines[2] = fields.join(",");
+    std::fs::write(&report, lines.join("\n") + "\n").unwrap();
+    let out = dir.path().join("plots");
+    trackprep()
+        .arg("plot")
+        .arg(dir.path().join("table1.nodes.csv"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("table1.joints.csv:3:2"));
+    assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none());
 }

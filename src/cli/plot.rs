@@ -120,9 +120,9 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
         let mut text = format!(
             "{}: {} segments, {} nodes, {} joints{}\n",
             data.name,
-            data.runs.len(),
-            data.sample_count() - data.joints.len() * usize::from(data.left_limits),
-            data.joints.len(),
+            data.segment_count,
+            data.node_count,
+            data.joint_count,
             match (&report, data.left_limits) {
                 (Some(p), _) => format!("; left-hand limits from {}", p.display()),
                 (None, false) => "; no joints report beside the node file: lines stop one node short of each joint".into(),

@@ -5,24 +5,37 @@
 //! line drawn node to node would ramp steeply across every discontinuity.
 //! Keeping each segment's nodes apart, closed by the segment's own left-hand
 //! limit, lets every figure draw a jump as a break between two runs.
+//!
+//! Nodes are streamed — from the mesh, or from a node file and its joints
+//! report read row by row — and reduced as they come to what a figure can
+//! show ([`super::thin`]), so memory does not grow with the track.
 
+use super::thin::Thinner;
 use crate::error::{Error, InputError};
 use crate::geometry::{SegmentKind, Track};
+use crate::input::csv::parse_number;
 use crate::mesh::{Mesh, Node};
 use crate::output::csv::{csv_kind, CsvKind, NODE_HEADER};
 use crate::output::mcap::records::NodeRecord;
-use crate::report::{joints, JointRow};
+use crate::report::{JointRow, QUANTITIES};
+use std::convert::Infallible;
+use std::io::{BufRead, Read};
 use std::path::{Path, PathBuf};
 
-/// The nodes of one segment, in order of s.
+/// The nodes of one segment, in order of s — or, on a track with more
+/// segments than a figure can tell apart, of several consecutive segments
+/// (see [`super::thin`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
-    /// 0-based index of the segment.
+    /// 0-based index of the (first) segment.
     pub segment: usize,
-    /// Kind of the segment.
+    /// 0-based index of the last segment: `segment` unless runs were merged.
+    pub last_segment: usize,
+    /// Kind of the segment (of merged runs, the kind covering most of their length).
     pub kind: SegmentKind,
     /// The segment's nodes: its start (right-hand limits) through its end
-    /// (left-hand limits), when the end limits are known.
+    /// (left-hand limits), when the end limits are known. On a long track,
+    /// only the nodes a figure can show (see [`super::thin`]).
     pub samples: Vec<NodeRecord>,
 }
 
@@ -48,7 +61,7 @@ pub struct PlotData {
     pub name: String,
     /// One run per segment, in order.
     pub runs: Vec<Run>,
-    /// The joints, in order.
+    /// The joints, in order (on a track with very many, one per stretch a figure can show).
     pub joints: Vec<JointMark>,
     /// g [m/s²] when known (a track input's settings, or recovered from a node
     /// file's track balance speed); it scales the balance speed to the paper's β = v/√g.
@@ -57,42 +70,53 @@ pub struct PlotData {
     /// without its joints report lacks them: each run then stops at its last
     /// node before the joint, leaving a gap of one node interval.
     pub left_limits: bool,
+    /// Nodes of the track (or the node file), left-hand limits not counted.
+    pub node_count: usize,
+    /// Segments of the track.
+    pub segment_count: usize,
+    /// Joints of the track.
+    pub joint_count: usize,
 }
 
 impl PlotData {
     /// The data of a track meshed at `spacing`, left-hand limits from the joint report.
     pub fn from_track(name: &str, track: &Track, spacing: f64) -> PlotData {
         let mesh = Mesh::new(track, spacing);
-        let mut runs: Vec<Run> = Vec::with_capacity(track.segments.len());
+        let mut thin = Thinner::new();
+        let mut node_count = 0;
         for node in mesh.iter() {
-            push_node(&mut runs, NodeRecord::from(&node));
+            let k = node.segment;
+            if thin.current().is_some_and(|(segment, _)| segment != k) {
+                // Segment k starts at point k: joint k closes segment k − 1 with its left-hand limits.
+                let (left, _) = track.joint_limits(k);
+                let left = Node {
+                    position: node.position,
+                    state: left,
+                    segment: k - 1,
+                    kind: track.segments[k - 1].kind,
+                };
+                thin.push(NodeRecord::from(&left));
+                thin.push_mark(JointMark {
+                    index: k,
+                    s: track.segments[k].s_start,
+                    left_kind: track.segments[k - 1].kind,
+                    right_kind: track.segments[k].kind,
+                    position: node.position,
+                });
+            }
+            thin.push(NodeRecord::from(&node));
+            node_count += 1;
         }
-        let mut marks = Vec::new();
-        for joint in joints(track) {
-            // Segment k starts at point k: the joint's index is the run on its right.
-            let k = joint.index;
-            let position = runs[k].samples[0];
-            let left = Node {
-                position: [position.x, position.y, position.z],
-                state: joint.left,
-                segment: k - 1,
-                kind: joint.left_kind,
-            };
-            runs[k - 1].samples.push(NodeRecord::from(&left));
-            marks.push(JointMark {
-                index: k,
-                s: joint.s,
-                left_kind: joint.left_kind,
-                right_kind: joint.right_kind,
-                position: [position.x, position.y, position.z],
-            });
-        }
+        let (runs, joints) = thin.finish();
         PlotData {
             name: name.to_string(),
             runs,
-            joints: marks,
+            joints,
             gravity: Some(track.settings.gravity),
             left_limits: true,
+            node_count,
+            segment_count: track.segments.len(),
+            joint_count: track.segments.len().saturating_sub(1),
         }
     }
 
@@ -105,47 +129,46 @@ impl PlotData {
     /// from the joint's node.
     pub fn from_records(
         name: &str,
-        records: Vec<NodeRecord>,
+        records: impl IntoIterator<Item = NodeRecord>,
         report: Option<&[JointRow]>,
     ) -> PlotData {
-        let mut runs: Vec<Run> = Vec::new();
-        for r in records {
-            push_node(&mut runs, r);
+        // Reports are written in increasing s: look rows up by bisection, unless given out of order.
+        let sorted = report.is_some_and(|rows| rows.windows(2).all(|w| w[0].s <= w[1].s));
+        let lookup = |s: f64| -> Result<Option<JointRow>, Infallible> {
+            let Some(rows) = report else {
+                return Ok(None);
+            };
+            let tol = 1e-9 * s.abs().max(1.0);
+            let row = if sorted {
+                let i = rows.partition_point(|r| r.s < s - tol);
+                rows.get(i).filter(|r| (r.s - s).abs() <= tol)
+            } else {
+                rows.iter().find(|r| (r.s - s).abs() <= tol)
+            };
+            Ok(row.copied())
+        };
+        match from_stream(name, records.into_iter().map(Ok), report.is_some(), lookup) {
+            Ok(data) => data,
+            Err(never) => match never {},
         }
-        let mut marks = Vec::new();
-        let mut all_left = report.is_some();
-        for k in 1..runs.len() {
-            let first = runs[k].samples[0];
-            let row = report.and_then(|rows| {
-                rows.iter()
-                    .find(|row| (row.s - first.s).abs() <= 1e-9 * first.s.abs().max(1.0))
-            });
-            match row {
-                Some(row) => {
-                    let segment = runs[k - 1].segment;
-                    runs[k - 1].samples.push(left_record(&first, row, segment));
-                }
-                None => all_left = false,
+    }
+
+    /// The data of a node file, read row by row, with the left-hand limits from
+    /// `report` (a joints report, `<name>.joints.csv`), also read row by row.
+    ///
+    /// Errors name the file, the line and the column (field number).
+    pub fn from_node_file(path: &Path, report: Option<&Path>) -> Result<PlotData, Error> {
+        let name = nodes_name(path);
+        let nodes = NodeReader::open(path)?;
+        match report {
+            Some(report) => {
+                let mut rows = ReportReader::open(report)?;
+                let data = from_stream(&name, nodes, true, |s| rows.at(s))?;
+                // A damaged report is refused, as when it was read whole, even past the last joint.
+                while rows.next_row()?.is_some() {}
+                Ok(data)
             }
-            marks.push(JointMark {
-                index: row.map_or(runs[k].segment, |r| r.index),
-                s: first.s,
-                left_kind: runs[k - 1].kind,
-                right_kind: runs[k].kind,
-                position: [first.x, first.y, first.z],
-            });
-        }
-        let gravity = runs
-            .iter()
-            .flat_map(|r| r.samples.iter())
-            .find_map(gravity_from_track_speed);
-        let left_limits = all_left || runs.len() <= 1;
-        PlotData {
-            name: name.to_string(),
-            runs,
-            joints: marks,
-            gravity,
-            left_limits,
+            None => from_stream(&name, nodes, false, |_| Ok(None)),
         }
     }
 
@@ -164,22 +187,60 @@ impl PlotData {
         (first, last)
     }
 
-    /// Number of node records (left-hand limits included).
+    /// Number of node records kept (left-hand limits included): every one on
+    /// a track below the bounds of [`super::thin`], fewer beyond.
     pub fn sample_count(&self) -> usize {
         self.runs.iter().map(|r| r.samples.len()).sum()
     }
 }
 
-/// Appends a node to the run of its segment, starting a new run where the segment changes.
-fn push_node(runs: &mut Vec<Run>, record: NodeRecord) {
-    match runs.last_mut() {
-        Some(run) if run.segment == record.segment => run.samples.push(record),
-        _ => runs.push(Run {
-            segment: record.segment,
-            kind: record.kind,
-            samples: vec![record],
-        }),
+/// Plot data from node records in order, with `joint_at(s)` the report row of the joint at s.
+fn from_stream<E>(
+    name: &str,
+    records: impl IntoIterator<Item = Result<NodeRecord, E>>,
+    report: bool,
+    mut joint_at: impl FnMut(f64) -> Result<Option<JointRow>, E>,
+) -> Result<PlotData, E> {
+    let mut thin = Thinner::new();
+    let mut all_left = report;
+    let mut gravity = None;
+    let (mut node_count, mut joint_count) = (0, 0);
+    for record in records {
+        let r = record?;
+        if let Some((segment, kind)) = thin.current().filter(|&(seg, _)| seg != r.segment) {
+            let row = joint_at(r.s)?;
+            match &row {
+                Some(row) => {
+                    let left = left_record(&r, row, segment);
+                    gravity = gravity.or_else(|| gravity_from_track_speed(&left));
+                    thin.push(left);
+                }
+                None => all_left = false,
+            }
+            thin.push_mark(JointMark {
+                index: row.map_or(r.segment, |row| row.index),
+                s: r.s,
+                left_kind: kind,
+                right_kind: r.kind,
+                position: [r.x, r.y, r.z],
+            });
+            joint_count += 1;
+        }
+        gravity = gravity.or_else(|| gravity_from_track_speed(&r));
+        thin.push(r);
+        node_count += 1;
     }
+    let (runs, joints) = thin.finish();
+    Ok(PlotData {
+        name: name.to_string(),
+        runs,
+        joints,
+        gravity,
+        left_limits: all_left || joint_count == 0,
+        node_count,
+        segment_count: if node_count == 0 { 0 } else { joint_count + 1 },
+        joint_count,
+    })
 }
 
 /// The left-hand limits at a joint: the joint node with the report's left values.
@@ -235,9 +296,14 @@ pub fn input_kind(path: &Path) -> Result<InputKind, Error> {
     {
         return Ok(InputKind::Track);
     }
-    let text = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let first = text.split(|&b| b == b'\n').next().unwrap_or(&[]);
-    let first = String::from_utf8_lossy(first);
+    // The first line only: a node file can be gigabytes.
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut first = Vec::new();
+    std::io::BufReader::new(file)
+        .take(FIRST_LINE_LIMIT)
+        .read_until(b'\n', &mut first)
+        .map_err(|e| Error::io(path, e))?;
+    let first = String::from_utf8_lossy(&first);
     match csv_kind(first.trim_start_matches('\u{feff}')) {
         Some(CsvKind::Nodes) => Ok(InputKind::Nodes),
         Some(CsvKind::Joints) => Err(InputError::new(
@@ -276,55 +342,264 @@ pub fn sibling_report(path: &Path) -> Option<PathBuf> {
     candidate.is_file().then_some(candidate)
 }
 
+/// Longest first line read to tell a node file from a track input (a node
+/// file's header is a few hundred bytes).
+const FIRST_LINE_LIMIT: u64 = 64 * 1024;
+
 /// Reads a node file: every row, checked against the header of SPEC section 4.
 ///
-/// Errors name the file, the line and the column (field number).
+/// Errors name the file, the line and the column (field number). Plotting
+/// reads the rows one at a time instead ([`PlotData::from_node_file`]).
 pub fn read_nodes(path: &Path) -> Result<Vec<NodeRecord>, Error> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(std::io::BufReader::new(file));
-    let header = reader
-        .headers()
-        .map_err(|e| csv_error(path, e))?
-        .iter()
-        .collect::<Vec<_>>()
-        .join(",");
-    if header.trim_start_matches('\u{feff}') != NODE_HEADER {
-        return Err(InputError::new(
-            path,
-            1,
-            0,
-            format!("not a node file: expected the header `{NODE_HEADER}`"),
-        )
-        .into());
-    }
-    let mut records = Vec::new();
-    let mut previous_s = f64::NEG_INFINITY;
-    for row in reader.deserialize::<NodeRecord>() {
-        let record: NodeRecord = row.map_err(|e| csv_error(path, e))?;
-        let line = records.len() as u64 + 2;
-        if !record.s.is_finite() || record.s <= previous_s {
+    NodeReader::open(path)?.collect()
+}
+
+/// The rows of a node file, one at a time, checked like [`read_nodes`] checks them.
+struct NodeReader {
+    path: PathBuf,
+    rows: csv::DeserializeRecordsIntoIter<std::io::BufReader<std::fs::File>, NodeRecord>,
+    count: u64,
+    previous_s: f64,
+    done: bool,
+}
+
+impl NodeReader {
+    /// Opens a node file and checks its header.
+    fn open(path: &Path) -> Result<NodeReader, Error> {
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(std::io::BufReader::new(file));
+        let header = reader
+            .headers()
+            .map_err(|e| csv_error(path, e))?
+            .iter()
+            .collect::<Vec<_>>()
+            .join(",");
+        if header.trim_start_matches('\u{feff}') != NODE_HEADER {
             return Err(InputError::new(
                 path,
-                line,
                 1,
-                format!(
-                    "s = {} does not follow s = {previous_s}: node files are ordered by s",
-                    record.s
-                ),
+                0,
+                format!("not a node file: expected the header `{NODE_HEADER}`"),
             )
             .into());
         }
-        previous_s = record.s;
-        records.push(record);
+        Ok(NodeReader {
+            path: path.to_path_buf(),
+            rows: reader.into_deserialize(),
+            count: 0,
+            previous_s: f64::NEG_INFINITY,
+            done: false,
+        })
     }
-    if records.is_empty() {
-        return Err(
-            InputError::new(path, 0, 0, "a node file with no nodes: nothing to plot").into(),
-        );
+}
+
+impl Iterator for NodeReader {
+    type Item = Result<NodeRecord, Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let path = self.path.as_path();
+        let result = match self.rows.next() {
+            None if self.count == 0 => {
+                Err(
+                    InputError::new(path, 0, 0, "a node file with no nodes: nothing to plot")
+                        .into(),
+                )
+            }
+            None => {
+                self.done = true;
+                return None;
+            }
+            Some(Err(e)) => Err(csv_error(path, e)),
+            Some(Ok(record)) => {
+                let line = self.count + 2;
+                if !record.s.is_finite() || record.s <= self.previous_s {
+                    Err(InputError::new(
+                        path,
+                        line,
+                        1,
+                        format!(
+                            "s = {} does not follow s = {}: node files are ordered by s",
+                            record.s, self.previous_s
+                        ),
+                    )
+                    .into())
+                } else {
+                    self.previous_s = record.s;
+                    self.count += 1;
+                    Ok(record)
+                }
+            }
+        };
+        // The first error ends the file: nothing after it is read.
+        self.done = result.is_err();
+        Some(result)
     }
-    Ok(records)
+}
+
+/// The rows of a joints report (SPEC section 4), one at a time, as far as a
+/// plot needs them: the joint index, s, the left kind and the left-hand
+/// limits (`<q>_left`; the right-hand and jump columns are not read).
+///
+/// Columns are found by name; a quantity without a `<q>_left` column is
+/// treated as absent, as in [`crate::diff::read::read_report`].
+struct ReportReader {
+    path: PathBuf,
+    reader: csv::Reader<std::io::BufReader<std::fs::File>>,
+    record: csv::StringRecord,
+    /// Columns of `joint`, `s` and `left_kind`.
+    keys: [usize; 3],
+    /// Column of each quantity's left-hand limit.
+    left: [Option<usize>; QUANTITIES.len()],
+    /// The next row, read but not yet matched to a joint.
+    pending: Option<JointRow>,
+    previous_s: f64,
+}
+
+impl ReportReader {
+    /// Opens a joints report and finds its columns.
+    fn open(path: &Path) -> Result<ReportReader, Error> {
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(std::io::BufReader::new(file));
+        let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
+        let column = |name: &str| {
+            header
+                .iter()
+                .position(|h| h.trim_start_matches('\u{feff}') == name)
+        };
+        let mut keys = [0; 3];
+        for (key, name) in keys.iter_mut().zip(["joint", "s", "left_kind"]) {
+            *key = column(name).ok_or_else(|| {
+                Error::from(InputError::new(
+                    path,
+                    1,
+                    header.len() as u64 + 1,
+                    format!("missing column `{name}`: expected a joints report written by `build`"),
+                ))
+            })?;
+        }
+        let mut left = [None; QUANTITIES.len()];
+        for (col, q) in left.iter_mut().zip(&QUANTITIES) {
+            *col = column(&format!("{}_left", q.name));
+        }
+        Ok(ReportReader {
+            path: path.to_path_buf(),
+            reader,
+            record: csv::StringRecord::new(),
+            keys,
+            left,
+            pending: None,
+            previous_s: f64::NEG_INFINITY,
+        })
+    }
+
+    /// The row of the joint at `s` (to 1e-9 relative), skipping rows before it.
+    fn at(&mut self, s: f64) -> Result<Option<JointRow>, Error> {
+        let tol = 1e-9 * s.abs().max(1.0);
+        loop {
+            let row = match self.pending.take() {
+                Some(row) => row,
+                None => match self.next_row()? {
+                    Some(row) => row,
+                    None => return Ok(None),
+                },
+            };
+            if (row.s - s).abs() <= tol {
+                return Ok(Some(row));
+            }
+            if row.s > s {
+                // A joint of the node file the report does not have: keep the row for later joints.
+                self.pending = Some(row);
+                return Ok(None);
+            }
+        }
+    }
+
+    /// The next row, checked: numbers finite, kinds known, s increasing.
+    fn next_row(&mut self) -> Result<Option<JointRow>, Error> {
+        let path = self.path.as_path();
+        if !self
+            .reader
+            .read_record(&mut self.record)
+            .map_err(|e| csv_error(path, e))?
+        {
+            return Ok(None);
+        }
+        let line = self.record.position().map_or(0, |p| p.line());
+        let record = &self.record;
+        let at = |col: usize, message: String| -> Error {
+            InputError::new(path, line, col as u64 + 1, message).into()
+        };
+        let field = |col: usize| record.get(col).unwrap_or("");
+        let [c_joint, c_s, c_kind] = self.keys;
+        let index = field(c_joint)
+            .parse::<usize>()
+            .ok()
+            .filter(|&i| i >= 1)
+            .ok_or_else(|| {
+                at(
+                    c_joint,
+                    format!(
+                        "joint: `{}` is not a joint index: expected a whole number ≥ 1",
+                        field(c_joint)
+                    ),
+                )
+            })?;
+        let s = parse_number(field(c_s)).map_err(|m| at(c_s, format!("s: {m}")))?;
+        if s <= self.previous_s {
+            return Err(at(
+                c_s,
+                format!(
+                    "s = {s} does not follow s = {}: joints must be in increasing s",
+                    self.previous_s
+                ),
+            ));
+        }
+        self.previous_s = s;
+        let left_kind = SegmentKind::from_name(field(c_kind)).ok_or_else(|| {
+            at(
+                c_kind,
+                format!(
+                    "left_kind: `{}` is not a segment kind: expected tangent, spiral or curve",
+                    field(c_kind)
+                ),
+            )
+        })?;
+        let mut values = [[None; 3]; QUANTITIES.len()];
+        for ((value, col), q) in values.iter_mut().zip(self.left).zip(&QUANTITIES) {
+            let Some(col) = col else { continue };
+            let text = field(col);
+            if text.is_empty() {
+                continue; // an empty field is an undefined value (SPEC section 4)
+            }
+            let v = parse_number(text).map_err(|m| {
+                at(
+                    col,
+                    format!(
+                        "{}_left: {m}: expected a number, or an empty field for undefined",
+                        q.name
+                    ),
+                )
+            })?;
+            value[0] = Some(v);
+        }
+        Ok(Some(JointRow {
+            index,
+            s,
+            left_kind,
+            // Not read: only the left-hand limits close a run.
+            right_kind: left_kind,
+            values,
+        }))
+    }
 }
 
 /// A csv crate error as an input error at its line and field.

@@ -6,7 +6,9 @@
 //! the segment's left-hand limit; [`figures`] says what each figure shows;
 //! [`render`] draws it. Nothing here recomputes geometry: the derivatives of
 //! Figure 7 come from the node columns (ψ′ = C_H cos θ, θ′ = C_V,
-//! φ′ = ψ′ sin θ − τ).
+//! φ′ = ψ′ sin θ − τ). Nodes are streamed and reduced as they come to what
+//! a figure can show ([`thin`]), so memory and image size stay bounded for a
+//! track of any length and any number of joints.
 //!
 //! ```no_run
 //! use trackprep::plot::{render_png, FigureId, PlotData, RenderOptions};
@@ -24,6 +26,7 @@ pub mod figures;
 pub mod font;
 pub mod render;
 pub mod theme;
+pub mod thin;
 
 pub use data::{JointMark, PlotData, Run};
 pub use figures::{FigureId, Panel, Series};
@@ -81,10 +84,10 @@ pub fn load(path: &Path, spacing: Option<f64>) -> Result<(PlotData, Option<PathB
             };
             let input = read_track(path, &overrides)?;
             let track = Track::new(&input);
-            Ok((
-                PlotData::from_track(&input.name, &track, input.settings.spacing),
-                None,
-            ))
+            let (name, spacing) = (input.name.clone(), input.settings.spacing);
+            // The track holds all it needs: free the table before meshing.
+            drop(input);
+            Ok((PlotData::from_track(&name, &track, spacing), None))
         }
         data::InputKind::Nodes => {
             if spacing.is_some() {
@@ -93,13 +96,8 @@ pub fn load(path: &Path, spacing: Option<f64>) -> Result<(PlotData, Option<PathB
                     path.display()
                 )));
             }
-            let records = data::read_nodes(path)?;
             let report_path = data::sibling_report(path);
-            let report = match &report_path {
-                Some(p) => Some(crate::diff::read::read_report(p)?.joints),
-                None => None,
-            };
-            let data = PlotData::from_records(&data::nodes_name(path), records, report.as_deref());
+            let data = PlotData::from_node_file(path, report_path.as_deref())?;
             Ok((data, report_path))
         }
     }

@@ -6,6 +6,10 @@
 //! segment at a time (see [`super::data`]), so a jump at a joint shows as a
 //! break, with a hollow circle at the left-hand limit and a filled one at the
 //! right-hand limit, never as a steep line between two nodes.
+//!
+//! Joints beyond [`JOINT_DETAIL`] cannot be told apart at any image size, so
+//! the number of SVG elements stays bounded: their lines are drawn as
+//! hairlines at least two pixels apart, and their jumps are left unmarked.
 
 use super::data::{PlotData, Run};
 use super::figures::{FigureId, Panel, Series};
@@ -15,6 +19,20 @@ use crate::geometry::SegmentKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Most joints drawn in full: dashed joint lines, hollow and filled circles
+/// at the jumps, a dot for each in the plan view. Beyond, joint lines are
+/// solid hairlines at least 2 pixels apart, jumps are not marked (they show
+/// as breaks or steps of the lines) and the plan view's dots are thinned.
+pub const JOINT_DETAIL: usize = 200;
+
+/// Most joint labels in the plan view of a track with more than [`JOINT_DETAIL`] joints.
+const DENSE_PLAN_LABELS: usize = 24;
+
+/// Whether a track has more joints (or runs) than [`JOINT_DETAIL`].
+fn dense_joints(data: &PlotData) -> bool {
+    data.joints.len() > JOINT_DETAIL || data.runs.len() > JOINT_DETAIL + 1
+}
 
 /// Size and colours of a rendering.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,7 +119,7 @@ pub fn render_svg(
     let panels = {
         let root =
             SVGBackend::with_string(&mut text, (options.width, options.height)).into_drawing_area();
-        let panels = draw(&root, figure, data, options).map_err(|e| e.to_string())?;
+        let panels = draw(&root, figure, data, options, false).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         panels
     };
@@ -131,7 +149,7 @@ pub fn render_png(
     let panels = {
         let root =
             BitMapBackend::with_buffer(&mut pixels, (big.width, big.height)).into_drawing_area();
-        let panels = draw(&root, figure, data, &big).map_err(|e| e.to_string())?;
+        let panels = draw(&root, figure, data, &big, true).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         panels
     };
@@ -194,6 +212,10 @@ struct Metrics {
     tick: f64,
     line: u32,
     marker: i32,
+    /// Whether lines are split at sharp turns: the bitmap backend fills a thick
+    /// polyline as one polygon, whose inner corner at a near-reversal (a jump
+    /// inside a merged run, a column's min and max) reaches far off the line.
+    split_turns: bool,
 }
 
 impl Metrics {
@@ -208,6 +230,7 @@ impl Metrics {
             tick: (label * 0.85).round(),
             line: (2.0 * base).round().clamp(1.0, 6.0) as u32,
             marker: (4.0 * base).round().clamp(3.0, 12.0) as i32,
+            split_turns: false,
         }
     }
 }
@@ -217,9 +240,13 @@ fn draw<DB: DrawingBackend>(
     figure: FigureId,
     data: &PlotData,
     options: &RenderOptions,
+    bitmap: bool,
 ) -> DrawResult<Vec<PanelFrame>, DB> {
     let colors = options.theme.colors();
-    let m = Metrics::new(options);
+    let m = Metrics {
+        split_turns: bitmap,
+        ..Metrics::new(options)
+    };
     root.fill(&colors.background)?;
     let title_h = (m.title * 2.0) as u32;
     let (title_area, rest) = root.split_vertically(title_h);
@@ -256,7 +283,15 @@ fn draw<DB: DrawingBackend>(
         let (chart_area, legend_area) = area.split_horizontally(w - legend_w);
         let frame = draw_panel(&chart_area, panel, data, &colors, &m, x_axis_h, last)?;
         // The profile's z is continuous: no limits to explain, but its vertical stretch.
-        let markers = last && !data.joints.is_empty() && figure != FigureId::Profile;
+        let markers = if last && !data.joints.is_empty() && figure != FigureId::Profile {
+            if dense_joints(data) {
+                Markers::Unmarked(data.joint_count)
+            } else {
+                Markers::Drawn
+            }
+        } else {
+            Markers::None
+        };
         draw_legend(&legend_area, &panel.series, &colors, &m, markers)?;
         if figure == FigureId::Profile {
             let (pw, ph) = (
@@ -412,33 +447,89 @@ fn draw_panel<DB: DrawingBackend>(
     mesh.draw()?;
     // Joints first, so the data is drawn over them.
     let joint_style = ShapeStyle::from(colors.joint).stroke_width(1);
+    let dense = dense_joints(data);
+    let mut last_px = i32::MIN;
     for joint in &data.joints {
-        chart.draw_series(DashedLineSeries::new(
-            vec![(joint.s, y0), (joint.s, y1)],
-            (m.tick * 0.5) as i32,
-            (m.tick * 0.4) as i32,
-            joint_style,
-        ))?;
+        if dense {
+            // One element per line, none closer than 2 px, in the light grid colour:
+            // the dashes of thousands of lines would make a huge file of what reads
+            // as a hatch, and a dark hatch would hide the data.
+            let px = chart.backend_coord(&(joint.s, y0)).0;
+            if px < last_px.saturating_add(2) {
+                continue;
+            }
+            last_px = px;
+            chart.draw_series(LineSeries::new(
+                [(joint.s, y0), (joint.s, y1)],
+                ShapeStyle::from(colors.grid).stroke_width(1),
+            ))?;
+        } else {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(joint.s, y0), (joint.s, y1)],
+                (m.tick * 0.5) as i32,
+                (m.tick * 0.4) as i32,
+                joint_style,
+            ))?;
+        }
     }
+    // Pixels per data unit, for the length of a dashed line.
+    let scale = (pw as f64 / (s1 - s0), ph as f64 / (y1 - y0));
     for series in &panel.series {
         let color = colors.palette[series.color % colors.palette.len()];
         let style = ShapeStyle::from(color).stroke_width(m.line);
+        // plotters writes each dash as its own element: bound the dashed length per series.
+        let mut dash_budget = if dense {
+            4.0 * f64::from(pw + ph)
+        } else {
+            f64::INFINITY
+        };
         for run in &data.runs {
-            for chunk in defined_chunks(run, series) {
+            let mut chunks = defined_chunks(run, series);
+            let columns = chunks
+                .last()
+                .map_or(0.0, |l| (l[l.len() - 1].0 - chunks[0][0].0) * scale.0);
+            if chunks.len() as f64 > columns + 1.0 {
+                // Undefined values at many nodes (a hostile node file): a gap narrower
+                // than a pixel column does not show, and a line per gap would not bound the file.
+                chunks = join_close(chunks, 1.0 / scale.0);
+            }
+            for chunk in chunks {
                 let points = decimate(&chunk, (s0, s1), pw as usize);
-                if series.dashed {
-                    chart.draw_series(DashedLineSeries::new(
-                        points,
-                        (m.tick * 0.7) as i32,
-                        (m.tick * 0.45) as i32,
-                        style,
-                    ))?;
+                let dashed = series.dashed && {
+                    let length = pixel_length(&points, scale);
+                    let columns =
+                        points.last().map_or(0.0, |l| (l.0 - points[0].0) * scale.0) + 1.0;
+                    // A line that zigzags within its pixel columns shows no dashes anyway.
+                    let zigzag =
+                        points.len() as f64 > columns && length > 2.0 * (columns + f64::from(ph));
+                    let fits = !zigzag && length <= dash_budget;
+                    if fits {
+                        dash_budget -= length;
+                    }
+                    fits
+                };
+                let pieces = if m.split_turns {
+                    split_at_sharp_turns(points, |p| chart.backend_coord(p))
                 } else {
-                    chart.draw_series(LineSeries::new(points, style))?;
+                    vec![points]
+                };
+                for points in pieces {
+                    if dashed {
+                        chart.draw_series(DashedLineSeries::new(
+                            points,
+                            (m.tick * 0.7) as i32,
+                            (m.tick * 0.45) as i32,
+                            style,
+                        ))?;
+                    } else {
+                        chart.draw_series(LineSeries::new(points, style))?;
+                    }
                 }
             }
         }
-        draw_jumps(&mut chart, data, series, color, (y1 - y0) * 2e-3, m)?;
+        if !dense {
+            draw_jumps(&mut chart, data, series, color, (y1 - y0) * 2e-3, m)?;
+        }
     }
     let frame = PanelFrame {
         x_range: (s0, s1),
@@ -535,6 +626,61 @@ fn defined_chunks(run: &Run, series: &Series) -> Vec<Vec<(f64, f64)>> {
     chunks
 }
 
+/// Joins consecutive chunks less than `min_gap` apart in s.
+fn join_close(chunks: Vec<Vec<(f64, f64)>>, min_gap: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    for chunk in chunks {
+        match out.last_mut() {
+            Some(last) if chunk[0].0 - last[last.len() - 1].0 < min_gap => last.extend(chunk),
+            _ => out.push(chunk),
+        }
+    }
+    out
+}
+
+/// Splits a polyline where it turns back by more than 120° at the pixels it
+/// is drawn at (`pixel`), the piece after a turn starting at the turn's vertex.
+fn split_at_sharp_turns(
+    points: Vec<(f64, f64)>,
+    pixel: impl Fn(&(f64, f64)) -> (i32, i32),
+) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    // The last two distinct pixels: the backend skips a point drawn at the pixel before it.
+    let mut before: Option<(i32, i32)> = None;
+    let mut last: Option<(i32, i32)> = None;
+    for p in points {
+        let c = pixel(&p);
+        if last == Some(c) {
+            current.push(p);
+            continue;
+        }
+        if let (Some(a), Some(b)) = (before, last) {
+            let (u, v) = (
+                (f64::from(b.0 - a.0), f64::from(b.1 - a.1)),
+                (f64::from(c.0 - b.0), f64::from(c.1 - b.1)),
+            );
+            if u.0 * v.0 + u.1 * v.1 < -0.5 * u.0.hypot(u.1) * v.0.hypot(v.1) {
+                let vertex = *current.last().expect("a vertex was pushed");
+                pieces.push(std::mem::replace(&mut current, vec![vertex]));
+            }
+        }
+        current.push(p);
+        before = last;
+        last = Some(c);
+    }
+    pieces.push(current);
+    pieces
+}
+
+/// Length in pixels of a polyline in data units, with `scale` pixels per unit in x and y.
+fn pixel_length(points: &[(f64, f64)], scale: (f64, f64)) -> f64 {
+    points
+        .windows(2)
+        .map(|w| ((w[1].0 - w[0].0) * scale.0).hypot((w[1].1 - w[0].1) * scale.1))
+        .sum()
+}
+
 /// Thins a polyline with far more points than pixel columns: per column, the
 /// first, lowest, highest and last point in order of s. The drawn line is the
 /// same to the pixel, and a 100 km track does not make a 100 MB SVG.
@@ -627,13 +773,24 @@ fn draw_jumps<DB: DrawingBackend>(
     Ok(())
 }
 
+/// What the legend says about the jump markers.
+#[derive(Debug, Clone, Copy)]
+enum Markers {
+    /// Nothing (a panel other than the last, or no joints).
+    None,
+    /// The hollow and filled circles.
+    Drawn,
+    /// That the jumps of this many joints are not marked.
+    Unmarked(usize),
+}
+
 /// The legend strip right of a panel: a line sample and the label of each series.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     series: &[Series],
     colors: &Colors,
     m: &Metrics,
-    with_markers: bool,
+    markers: Markers,
 ) -> DrawResult<(), DB> {
     let (w, _) = area.dim_in_pixel();
     let sample = (m.label * 2.2) as i32;
@@ -667,7 +824,14 @@ fn draw_legend<DB: DrawingBackend>(
         }
         y += row;
     }
-    if with_markers {
+    if let Markers::Unmarked(count) = markers {
+        let text_w = (w as i32 - (m.tick * 0.5) as i32).max(1) as u32;
+        let text = format!("{count} joints: jumps not marked");
+        for (k, line) in wrap(area, &text, &style, text_w)?.iter().enumerate() {
+            area.draw_text(line, &style, (0, y + k as i32 * (m.tick * 1.15) as i32))?;
+        }
+    }
+    if let Markers::Drawn = markers {
         let c = colors.foreground;
         let r = m.marker;
         area.draw(&Circle::new(
@@ -738,6 +902,9 @@ fn draw_joint_labels<DB: DrawingBackend>(
         let x = frame.x_pixels.0
             + (f * (frame.x_pixels.1 - frame.x_pixels.0) as f64).round() as i32
             - strip_x;
+        if x < right_edge.saturating_add((m.tick * 0.8) as i32) {
+            continue; // overlaps whatever its width: no need to lay it out
+        }
         let first = format!("J{} · {} m", joint.index, short_number(joint.s));
         let second = format!("{} → {}", joint.left_kind.name(), joint.right_kind.name());
         let width = strip
@@ -841,17 +1008,31 @@ fn draw_plan<DB: DrawingBackend>(
     let label_style =
         text_style(m.tick, colors.foreground).pos(Pos::new(HPos::Right, VPos::Bottom));
     let mut last_label: Option<(i32, i32)> = None;
-    for joint in &data.joints {
+    let dense = dense_joints(data);
+    // Many joints: one dot per cell of a dot's size, and labels spread along the
+    // track, apart from every label drawn (the track may pass a place many times).
+    let cell = 2 * (m.marker + 1);
+    let mut dotted = std::collections::HashSet::new();
+    let mut labels: Vec<(i32, i32)> = Vec::new();
+    let label_every = data.joints.len().div_ceil(DENSE_PLAN_LABELS).max(1);
+    let near = |(ax, ay): (i32, i32), (bx, by): (i32, i32)| {
+        (ax - bx).abs() <= (m.tick * 6.0) as i32 && (ay - by).abs() <= (m.tick * 2.0) as i32
+    };
+    for (i, joint) in data.joints.iter().enumerate() {
         let p = (joint.position[0], joint.position[1]);
-        chart.draw_series(std::iter::once(Circle::new(
-            p,
-            m.marker + 1,
-            colors.joint.filled(),
-        )))?;
         let (px, py) = chart.backend_coord(&p);
-        let far = last_label.is_none_or(|(lx, ly)| {
-            (px - lx).abs() > (m.tick * 6.0) as i32 || (py - ly).abs() > (m.tick * 2.0) as i32
-        });
+        if !dense || dotted.insert((px.div_euclid(cell), py.div_euclid(cell))) {
+            chart.draw_series(std::iter::once(Circle::new(
+                p,
+                m.marker + 1,
+                colors.joint.filled(),
+            )))?;
+        }
+        let far = if dense {
+            i % label_every == 0 && !labels.iter().any(|&l| near(l, (px, py)))
+        } else {
+            last_label.is_none_or(|l| !near(l, (px, py)))
+        };
         if far {
             // Up and to the left of the joint, off the line that leaves it to the right.
             let offset = (-(m.tick * 0.6) as i32, -(m.tick * 0.6) as i32);
@@ -864,6 +1045,7 @@ fn draw_plan<DB: DrawingBackend>(
                     ),
             ))?;
             last_label = Some((px, py));
+            labels.push((px, py));
         }
     }
     let frame = PanelFrame {
