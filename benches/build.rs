@@ -8,7 +8,6 @@ use rayon::prelude::*;
 use std::hint::black_box;
 use std::process::Command;
 use std::time::{Duration, Instant};
-use trackprep::geometry::Track;
 use trackprep::input::{read_track, SettingsOverride};
 use trackprep::mesh::Mesh;
 
@@ -53,12 +52,12 @@ fn main() {
         ..Default::default()
     };
     let parsed = read_track(&input, &overrides).expect("a valid table");
-    let track = Track::new(&parsed);
+    let track = parsed.track();
     let mesh = Mesh::new(&track, spacing);
     let nodes = mesh.len();
     let kinds = |k: trackprep::geometry::SegmentKind| {
         track
-            .segments
+            .segments()
             .iter()
             .filter(|s| s.kind == k)
             .map(|s| s.length())

@@ -33,23 +33,6 @@ fn arg(name: &str, default: f64) -> f64 {
         .unwrap_or(default)
 }
 
-/// xorshift64*: lengths, layouts and measurement noise, reproducibly.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
-
 /// `x` metres as a `km+m` chainage.
 fn chainage(x: f64) -> String {
     let km = (x / 1000.0).floor();
@@ -101,7 +84,7 @@ fn write_table(path: &Path, table: &[TablePoint], layout: usize) {
     std::fs::write(path, text).expect("write a table");
 }
 
-fn write_sampled(path: &Path, table: &[TablePoint], rng: &mut Rng) {
+fn write_sampled(path: &Path, table: &[TablePoint], rng: &mut trackprep::synthetic::Rng) {
     let end = table.last().expect("points").s;
     let mut text = String::from("s,curvature,superelevation,grade\n");
     let mut k = 1;
@@ -131,7 +114,7 @@ fn main() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let src = dir.path().join("surveys");
     std::fs::create_dir(&src).expect("a folder");
-    let mut rng = Rng(0x5eed);
+    let mut rng = trackprep::synthetic::Rng::new(0x5eed);
     let (mut km, mut sampled) = (0.0, 0);
     let t = Instant::now();
     for i in 0..files {

@@ -30,23 +30,6 @@ fn number(name: &str, default: f64) -> f64 {
     arg(name).and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
-/// xorshift64* and Box–Muller: reproducible measurement noise.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
-
 const NOISE: [f64; 3] = [3e-5, 2e-3, 2e-4];
 
 /// C, e, θ of `table` at s (linear between points).
@@ -72,7 +55,7 @@ fn survey(
     scale: f64,
     seed: u64,
 ) -> Vec<TablePoint> {
-    let mut rng = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let mut rng = trackprep::synthetic::Rng::new(seed);
     (0..samples)
         .map(|i| {
             let s = i as f64 * ds;

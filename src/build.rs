@@ -139,7 +139,7 @@ pub fn stage_build(
     for p in &paths {
         set.check(p)?;
     }
-    let track = Track::new(&input);
+    let track = Track::new(&input.alignment);
     let mesh = Mesh::new(&track, input.settings.spacing);
     let joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
     let mut nodes = None;
@@ -164,7 +164,7 @@ pub fn stage_build(
         })?;
     }
     Ok(BuildOutcome {
-        segments: track.segments.len(),
+        segments: track.segments().len(),
         length: track.length(),
         node_count: mesh.len(),
         input,

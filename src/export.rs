@@ -1,11 +1,11 @@
 //! `export`: an MCAP file written by trackprep back to nodes.csv and joints.csv,
 //! byte for byte what `build --format csv` writes for the same input.
 
+use crate::columns::{node_header, NodeRow};
 use crate::error::{Error, InputError};
-use crate::mesh::Node;
-use crate::output::csv::{push_node_row, write_joints, NODE_HEADER};
+use crate::output::csv::write_joints;
 use crate::output::mcap::read::{check_contents, stream};
-use crate::output::mcap::records::{joint_from_json, NodeRecord};
+use crate::output::mcap::records::joint_from_json;
 use crate::output::mcap::{JOINTS_TOPIC, NODES_TOPIC};
 use crate::output::{Inputs, OutputLock, OutputSet};
 use rayon::prelude::*;
@@ -40,13 +40,14 @@ impl Batch {
                 let mut range: Option<(f64, f64)> = None;
                 for (i, &(a, b)) in spans.iter().enumerate() {
                     let number = self.first + (k * 1024 + i) as u64 + 1;
-                    let record: NodeRecord = serde_json::from_slice(&self.data[a..b])
+                    let record: NodeRow = serde_json::from_slice(&self.data[a..b])
                         .map_err(|e| format!("node message {number}: {e}"))?;
+                    let s = record.values[0];
                     if let Some((_, prev)) = range {
-                        out_of_order(number, record.s, prev)?;
+                        out_of_order(number, s, prev)?;
                     }
-                    range = Some((range.map_or(record.s, |r| r.0), record.s));
-                    push_node_row(&mut text, &Node::from(&record));
+                    range = Some((range.map_or(s, |r| r.0), s));
+                    record.push_csv(&mut text);
                 }
                 Ok((text, range))
             })
@@ -100,7 +101,7 @@ pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, E
     set.check(&joints_path)?;
     let joints = set.stage(&nodes_path, |w| {
         let io = |e: std::io::Error| e.to_string();
-        w.write_all(NODE_HEADER.as_bytes())
+        w.write_all(node_header().as_bytes())
             .map_err(|e| Error::io(&nodes_path, e))?;
         w.write_all(b"\n").map_err(|e| Error::io(&nodes_path, e))?;
         let mut batch = Batch::default();

@@ -2,12 +2,12 @@
 
 use crate::error::{Error, InputError};
 use crate::input::file::{open_input, read_line_bounded};
-use crate::output::csv::{csv_kind, CsvKind};
+use crate::number::format_f64;
+use crate::output::csv::{csv_kind, CsvKind, NodeReader};
 use crate::output::mcap::read::read_joints;
-use crate::output::number::format_f64;
 use crate::report::{summary, JointRow};
 use std::fmt::Write as _;
-use std::io::{BufRead, BufReader, Read};
+use std::io::{BufReader, Read};
 use std::path::Path;
 
 /// A human description of `path`: for MCAP its channels (schema, encoding,
@@ -79,7 +79,7 @@ fn describe_csv(path: &Path) -> Result<String, Error> {
     })?;
     match csv_kind(header) {
         Some(CsvKind::Joints) => {
-            let joints = crate::diff::read::read_report(path)?.joints;
+            let joints = crate::output::csv::read_joints(path)?;
             Ok(format!(
                 "{}: joints report, {} joints\n\n{}",
                 path.display(),
@@ -87,7 +87,7 @@ fn describe_csv(path: &Path) -> Result<String, Error> {
                 summary_indented(&joints)
             ))
         }
-        Some(CsvKind::Nodes) => describe_nodes(path, reader),
+        Some(CsvKind::Nodes) => describe_nodes(path),
         None => Err(InputError::new(
             path,
             1,
@@ -101,43 +101,14 @@ fn describe_csv(path: &Path) -> Result<String, Error> {
 /// Segments listed by name in a node file's description.
 const SEGMENTS_LISTED: usize = 50;
 
-fn describe_nodes(path: &Path, mut reader: impl BufRead) -> Result<String, Error> {
+fn describe_nodes(path: &Path) -> Result<String, Error> {
     let (mut count, mut first, mut last) = (0u64, None, None);
-    let mut segments: Vec<(usize, String, u64)> = Vec::new();
+    let mut segments: Vec<(usize, &'static str, u64)> = Vec::new();
     let (mut segment_count, mut last_segment) = (0u64, None);
-    let mut buf = Vec::new();
-    let mut line_no = 1u64;
-    loop {
-        line_no += 1;
-        if !read_line_bounded(&mut reader, &mut buf, path, line_no)? {
-            break;
-        }
-        let line = std::str::from_utf8(&buf)
-            .map_err(|_| InputError::new(path, line_no, 1, "not UTF-8 text"))?
-            .trim_end_matches(['\n', '\r']);
-        let mut fields = line.split(',');
-        let s = fields.next().unwrap_or("");
-        let s: f64 = crate::input::csv::parse_number(s)
-            .map_err(|m| InputError::new(path, line_no, 1, format!("s: {m}")))?;
-        let rest: Vec<&str> = fields.collect();
-        let (segment, kind) = match rest.as_slice() {
-            [.., seg, kind] => (
-                seg.parse::<usize>().map_err(|_| {
-                    InputError::new(
-                        path,
-                        line_no,
-                        25,
-                        format!("segment: `{seg}` is not an index"),
-                    )
-                })?,
-                kind.to_string(),
-            ),
-            _ => {
-                return Err(
-                    InputError::new(path, line_no, 2, "too few fields for a node row").into(),
-                )
-            }
-        };
+    // trackprep's one node-file reader: every field checked against its column.
+    for row in NodeReader::open(path)? {
+        let row = row?;
+        let (segment, kind) = (row.segment, row.kind.name());
         // Only the first rows are listed, so only they are kept: memory stays flat.
         if last_segment != Some(segment) {
             last_segment = Some(segment);
@@ -150,8 +121,8 @@ fn describe_nodes(path: &Path, mut reader: impl BufRead) -> Result<String, Error
                 *n += 1;
             }
         }
-        first.get_or_insert(s);
-        last = Some(s);
+        first.get_or_insert(row.s());
+        last = Some(row.s());
         count += 1;
     }
     let mut out = format!("{}: node file, {count} nodes", path.display());

@@ -8,6 +8,7 @@
 
 pub mod build;
 pub mod cli;
+pub mod columns;
 pub mod convert;
 pub mod diff;
 pub mod error;
@@ -17,9 +18,11 @@ pub mod input;
 pub mod inspect;
 pub mod lv;
 pub mod mesh;
+pub mod number;
 pub mod output;
 pub mod plot;
 pub mod report;
+pub mod shape_comparison;
 pub mod synthetic;
 
 pub use error::{Error, InputError};

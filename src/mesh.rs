@@ -1,6 +1,6 @@
-//! Node placement (SPEC section 3): each segment split into ceil(L/spacing)
-//! equal intervals, so that every joint is a node and no interval is longer
-//! than the spacing.
+//! Node placement (SPEC sections 3 and 6): each segment's station length
+//! split into ceil(L/spacing) equal intervals, so that every joint is a node
+//! and no interval is longer than the spacing.
 //!
 //! Nodes are produced in chunks of [`CHUNK_NODES`]: a chunk depends only on
 //! the track, never on the thread that computes it, so a parallel build
@@ -57,7 +57,7 @@ impl<'a> Mesh<'a> {
     /// The mesh of `track` with nodes at most `spacing` apart.
     pub fn new(track: &'a Track, spacing: f64) -> Mesh<'a> {
         let intervals: Vec<usize> = track
-            .segments
+            .segments()
             .iter()
             .map(|s| interval_count(s.length(), spacing))
             .collect();
@@ -116,53 +116,65 @@ impl<'a> Mesh<'a> {
 
     /// The nodes with indices in `range`, appended to `out`.
     ///
-    /// Positions come from the closed forms where they exist; in spirals each
-    /// chunk integrates once from the segment start to its first node and then
-    /// node to node, accumulating displacements relative to that first node.
+    /// Positions (and headings, where they have no closed form) come from
+    /// one integration from the segment start to the chunk's first node in
+    /// each segment, then node to node; segment ends from one integration
+    /// over the whole segment, as the next segment's start does, so no
+    /// value depends on the spacing.
     pub fn nodes_into(&self, range: Range<usize>, out: &mut Vec<Node>) {
         if range.is_empty() {
             return;
         }
-        let g = self.track.settings.gravity;
+        let g = self.track.settings().gravity;
+        let segments = self.track.segments();
         let (mut k, mut j) = self.locate(range.start);
-        // Running position for quadrature segments: base + offset, with the u it is at.
+        // Running position and heading for integrated segments, with the t they are at.
         let mut base = Vector3::zeros();
         let mut offset = Vector3::zeros();
-        let mut at_u = f64::NAN;
+        let mut psi = f64::NAN;
+        let mut at_t = f64::NAN;
         let mut at_segment = usize::MAX;
         for _ in range {
-            let seg = &self.track.segments[k];
+            let seg = &segments[k];
             let n = self.intervals[k];
             let is_end = j == n;
-            let u = if is_end {
+            let t = if is_end {
                 seg.length()
             } else {
                 j as f64 * (seg.length() / n as f64)
             };
-            // Segment ends come from one integration over the whole segment, as the
-            // next segment's start does, so they do not depend on the spacing.
+            let fresh = at_segment != k;
+            let closed_heading = seg.heading_is_closed_form();
+            let psi_here = if j == 0 {
+                seg.psi_start
+            } else if is_end || closed_heading || fresh {
+                seg.psi_at(t)
+            } else {
+                psi + seg.heading_change(at_t, t)
+            };
             let position = if j == 0 {
                 seg.position_start
             } else if is_end || seg.position_is_closed_form() {
-                seg.position_at(u)
-            } else if at_segment != k {
-                base = seg.position_at(u);
+                seg.position_at(t)
+            } else if fresh {
+                base = seg.position_at(t);
                 offset = Vector3::zeros();
                 base
             } else {
-                offset += seg.displacement(at_u, u);
+                offset += seg.displacement_from(at_t, t, psi);
                 base + offset
             };
             if j == 0 {
                 base = position;
                 offset = Vector3::zeros();
             }
-            at_u = u;
+            psi = psi_here;
+            at_t = t;
             at_segment = k;
             let limit = if is_end { Limit::Left } else { Limit::Right };
             out.push(Node {
                 position: position.into(),
-                state: seg.state(u, limit, g),
+                state: seg.state_with_heading(t, psi_here, limit, g),
                 segment: k,
                 kind: seg.kind,
             });

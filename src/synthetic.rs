@@ -8,26 +8,46 @@
 
 use crate::input::{Location, TablePoint};
 
-/// A small deterministic generator (xorshift64*), enough for layout variety.
+/// A small deterministic generator (xorshift64*) with uniform and normal
+/// draws: layout variety and measurement noise, reproducible from a seed.
+/// The one generator of trackprep's tests and benchmarks.
 #[derive(Debug, Clone)]
-struct Xorshift(u64);
+pub struct Rng(u64);
 
-impl Xorshift {
-    fn next_f64(&mut self) -> f64 {
+impl Rng {
+    /// A generator seeded with `seed` (any value, 0 included).
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
         (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next_f64()
+    }
+
+    /// Uniform in (0, 1): never 0, for logarithms.
+    pub fn uniform(&mut self) -> f64 {
+        self.next_f64() + 0.5 / (1u64 << 53) as f64
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
     }
 }
 
 /// A table at least `length` metres long, reproducible from `seed`.
 pub fn main_line(length: f64, seed: u64) -> Vec<TablePoint> {
-    let mut rng = Xorshift(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let mut rng = Rng::new(seed);
     let mut points = Vec::new();
     let mut s = 0.0;
     let mut theta = 0.0;
@@ -43,7 +63,7 @@ pub fn main_line(length: f64, seed: u64) -> Vec<TablePoint> {
     push(0.0, 0.0, 0.0, 0.0);
     let design_speed: f64 = 120.0 / 3.6;
     while s < length {
-        let next_theta = |rng: &mut Xorshift, theta: f64| {
+        let next_theta = |rng: &mut Rng, theta: f64| {
             if rng.next_f64() < 1.0 / 3.0 {
                 rng.range(-0.015, 0.015).atan()
             } else {
@@ -74,17 +94,8 @@ pub fn main_line(length: f64, seed: u64) -> Vec<TablePoint> {
 
 /// A table as CSV text with the SI columns `s,curvature,superelevation,theta`.
 pub fn to_csv(points: &[TablePoint]) -> String {
-    let mut text = String::from("s,curvature,superelevation,theta\n");
-    for p in points {
-        text.push_str(&format!(
-            "{},{},{},{}\n",
-            crate::output::number::format_f64(p.s),
-            crate::output::number::format_f64(p.curvature),
-            crate::output::number::format_f64(p.superelevation),
-            crate::output::number::format_f64(p.theta)
-        ));
-    }
-    text
+    let rows: Vec<crate::input::TableRow> = points.iter().copied().map(Into::into).collect();
+    crate::input::csv::table_text(&rows)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 use std::path::{Path, PathBuf};
 
-const NODE_HEADER: &str = "s,x,y,z,psi,theta,phi_frenet,phi_linear,c_h,c_v,kappa,tau_frenet,tau_linear,n_x,n_y,n_z,n_z_linear,balance_speed_frenet,balance_speed_linear,balance_speed_track,q_w,q_x,q_y,q_z,segment,kind";
+const NODE_HEADER: &str = "s,station,x,y,z,psi,theta,phi_frenet,phi_linear,c_h,c_v,kappa,tau_frenet,tau_linear,n_x,n_y,n_z,n_z_linear,balance_speed_frenet,balance_speed_linear,balance_speed_track,q_w,q_x,q_y,q_z,segment,kind";
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -67,7 +67,16 @@ fn build_table1_writes_nodes_and_joints_and_prints_a_summary() {
     let joints = rows(&out.path().join("table1.joints.csv"));
     assert_eq!(joints.len(), 3);
     assert_eq!(&joints[0][..4], ["joint", "s", "left_kind", "right_kind"]);
-    assert_eq!(joints[0].len(), 4 + 12 * 3);
+    // Keys, 14 quantities (with the rates of SPEC section 4) on three sides, station and changed.
+    assert_eq!(joints[0].len(), 4 + 14 * 3 + 2);
+    assert_eq!(
+        joints[1][column(&joints, "changed")],
+        "horizontal+vertical+cant"
+    );
+    assert_eq!(
+        joints[1][column(&joints, "c_h_rate_right")],
+        "0.00018766404199475068"
+    );
     assert_eq!(&joints[1][..4], ["1", "30.48", "tangent", "spiral"]);
     assert_eq!(&joints[2][..4], ["2", "45.72", "spiral", "curve"]);
     let jump = column(&joints, "phi_frenet_jump");
@@ -271,8 +280,8 @@ fn bad_toml_input_is_refused_with_file_line_and_column() {
     );
     refuses(
         "t.toml",
-        b"[[points]]\ns = 0\ncurvature = 0\n",
-        "missing field `superelevation`",
+        b"[[points]]\ns = 0\ncurvature = 0\n[[points]]\ns = 10\ncurvature = 0\nsuperelevation = 0\n",
+        "{file}:2:5: the first point has no superelevation",
     );
     refuses("t.toml", b"points = [", "{file}:1:");
     refuses("t.toml", b"points_file = \"missing.csv\"\n", "missing.csv");

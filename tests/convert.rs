@@ -12,23 +12,6 @@ fn trackprep() -> Command {
     Command::cargo_bin("trackprep").unwrap()
 }
 
-/// A tiny deterministic normal generator (xorshift64* and Box–Muller) for measurement noise.
-struct Noise(u64);
-
-impl Noise {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
-
 /// Standard deviations of the synthetic measurement noise: curvature [1/m], cant [m], θ [rad].
 const NOISE: [f64; 3] = [3e-5, 2e-3, 2e-4];
 
@@ -49,7 +32,7 @@ fn table_at(table: &[TablePoint], s: f64) -> [f64; 3] {
 
 /// A survey of `table` sampled every `ds` metres, with normal noise of `NOISE` × `scale`.
 fn survey(table: &[TablePoint], ds: f64, scale: f64, seed: u64) -> Vec<TablePoint> {
-    let mut noise = Noise(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let mut noise = trackprep::synthetic::Rng::new(seed);
     let end = table.last().unwrap().s;
     (0..=(end / ds).floor() as usize)
         .map(|i| {
@@ -348,7 +331,7 @@ fn a_mixed_folder_converts_the_good_files_and_lists_the_broken_ones() {
         &SettingsOverride::default(),
     )
     .unwrap();
-    let p = &metric.points[2];
+    let p = metric.rows[2].point().unwrap();
     assert_eq!(
         (p.s, p.curvature, p.superelevation),
         (400.0, -1.0 / 800.0, 0.12)
@@ -360,7 +343,8 @@ fn a_mixed_folder_converts_the_good_files_and_lists_the_broken_ones() {
         &SettingsOverride::default(),
     )
     .unwrap();
-    let acc = accuracy(&truth, &fitted.points);
+    let fitted: Vec<TablePoint> = fitted.rows.iter().map(|r| r.point().unwrap()).collect();
+    let acc = accuracy(&truth, &fitted);
     assert!(
         acc.breakpoint < 3.0 && acc.curvature < 0.02,
         "{} m, {}",
@@ -509,6 +493,7 @@ fn sampled_flag_fits_si_surveys() {
         &SettingsOverride::default(),
     )
     .unwrap();
-    let acc = accuracy(&truth, &fitted.points);
+    let fitted: Vec<TablePoint> = fitted.rows.iter().map(|r| r.point().unwrap()).collect();
+    let acc = accuracy(&truth, &fitted);
     assert!(acc.breakpoint < 3.0 && acc.curvature < 0.02);
 }

@@ -83,6 +83,7 @@ fn a_longer_spiral_changes_joint_1_and_moves_joint_2() {
         .stdout(predicate::str::is_match(r"2\s+60\.96\s+added\s+spiral → curve").unwrap())
         .stdout(predicate::str::contains("1 changed, 1 added, 1 removed, 0 unchanged"))
         .stdout(predicate::str::contains("FAIL: 3 failures"));
+
     // Every jump at joint 1 shrinks, and the moved joint is not a matched joint:
     // nothing is worse. The more negative balance_speed_frenet_right (no speed
     // balances, before or after) is shown but is not a fall.
@@ -115,7 +116,10 @@ fn fail_on_worse_fails_when_a_jump_magnitude_grows() {
     .stdout(predicate::str::contains(
         "joint 1 at s = 30.48 m: |c_v_jump| grew from 3.28084e-4 to 6.56168e-4 1/m",
     ))
-    .stdout(predicate::str::contains("FAIL: 3 failures"));
+    .stdout(predicate::str::contains("FAIL: 5 failures"))
+    .stdout(predicate::str::contains(
+        "|c_h_rate_jump| grew from 1.87664e-4 to 3.75328e-4 1/m²",
+    ));
     // The same change the other way round makes every jump smaller.
     diff(
         &variant("shorter_spiral"),
@@ -136,6 +140,10 @@ fn fail_on_worse_fails_when_a_jump_magnitude_grows() {
             "kappa=1e-3",
             "--tol",
             "tau_linear=1e-2",
+            "--tol",
+            "c_h_rate=1e-3",
+            "--tol",
+            "phi_linear_rate=1e-2",
         ],
     )
     .code(0);
@@ -294,13 +302,23 @@ fn a_node_file_is_refused_with_exit_2_naming_the_report_to_give() {
 fn different_column_sets_are_an_error_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let (_, joints) = build_table1(dir.path());
-    // The report without its last quantity, balance_speed_track.
+    // The report without one quantity, balance_speed_track.
     let text = std::fs::read_to_string(&joints).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let keep: Vec<bool> = header
+        .iter()
+        .map(|h| !h.starts_with("balance_speed_track_"))
+        .collect();
+    assert_eq!(keep.iter().filter(|k| !**k).count(), 3);
     let fewer: String = text
         .lines()
         .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            format!("{}\n", f[..f.len() - 3].join(","))
+            let f: Vec<&str> = l
+                .split(',')
+                .zip(&keep)
+                .filter_map(|(f, k)| k.then_some(f))
+                .collect();
+            format!("{}\n", f.join(","))
         })
         .collect();
     let fewer_path = dir.path().join("fewer.joints.csv");

@@ -19,7 +19,7 @@ fn point(s: f64, curvature: f64, superelevation: f64, theta: f64) -> TablePoint 
 }
 
 fn track(points: &[TablePoint], settings: Settings) -> Track {
-    Track::from_points(points, settings)
+    trackprep::input::track_of(points, settings).unwrap()
 }
 
 /// ∫₀ᵘ exp(i(a v + b v²/2)) dv for b > 0 by the Fresnel integrals C, S
@@ -219,23 +219,66 @@ fn curvature_torsion_and_normal_match_finite_differences_of_the_positions() {
     }
 }
 
-#[test]
-fn heading_and_position_are_continuous_at_joints() {
-    let t = table1();
-    for k in 1..t.segments.len() {
-        let (left, right) = t.joint_limits(k);
-        assert_eq!(left.psi, right.psi);
-        assert_eq!(left.theta, right.theta);
-        let prev = &t.segments[k - 1];
-        // The left segment's end by an independent, much finer integration.
-        let mut fine = prev.position_start;
-        let n = 4000;
-        for j in 0..n {
-            let l = prev.length();
-            fine += prev.displacement(l * j as f64 / n as f64, l * (j + 1) as f64 / n as f64);
+/// ψ and r along Table 1 by classical Runge–Kutta on dψ/ds = C_H cos θ,
+/// dr/ds = t(ψ, θ), with C_H and θ linear between the table's points as
+/// SPEC section 1 defines them — written out here, independent of the library.
+fn table1_by_runge_kutta(to: f64) -> (f64, [f64; 3]) {
+    let points = [
+        (0.0, 0.0, 0.0),
+        (30.48, 0.0, 0.0),
+        (45.72, 0.00286, 0.005),
+        (76.2, 0.00286, 0.005),
+    ];
+    let at = |s: f64| {
+        let k = points.windows(2).position(|w| s <= w[1].0).unwrap_or(2);
+        let (a, b) = (points[k], points[k + 1]);
+        let f = (s - a.0) / (b.0 - a.0);
+        (a.1 + (b.1 - a.1) * f, a.2 + (b.2 - a.2) * f)
+    };
+    let rate = |s: f64, psi: f64| {
+        let (c_h, theta) = at(s);
+        [
+            c_h * theta.cos(),
+            psi.cos() * theta.cos(),
+            psi.sin() * theta.cos(),
+            theta.sin(),
+        ]
+    };
+    let mut y = [0.0f64; 4];
+    let n = (to / 1e-3).round() as usize;
+    let h = to / n as f64;
+    for i in 0..n {
+        let s = i as f64 * h;
+        let k1 = rate(s, y[0]);
+        let k2 = rate(s + h / 2.0, y[0] + h / 2.0 * k1[0]);
+        let k3 = rate(s + h / 2.0, y[0] + h / 2.0 * k2[0]);
+        let k4 = rate(s + h, y[0] + h * k3[0]);
+        for j in 0..4 {
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
-        assert!((fine - t.segments[k].position_start).norm() < 1e-11);
     }
+    (y[0], [y[1], y[2], y[3]])
+}
+
+#[test]
+fn heading_and_position_at_joints_agree_with_an_independent_integration() {
+    let t = table1();
+    for k in 1..t.segments().len() {
+        let (left, right) = t.joint_limits(k).unwrap();
+        let seg = &t.segments()[k];
+        let (psi, r) = table1_by_runge_kutta(seg.s_start);
+        assert!(
+            (right.psi - psi).abs() < 1e-12,
+            "ψ at joint {k}: {} vs {psi}",
+            right.psi
+        );
+        assert!((left.psi - psi).abs() < 1e-12);
+        let d = (seg.position_start - Vector3::from(r)).norm();
+        assert!(d < 1e-10, "position at joint {k} off by {d} m");
+    }
+    let (psi, r) = table1_by_runge_kutta(76.2);
+    assert!((t.end_position() - Vector3::from(r)).norm() < 1e-10);
+    assert!((t.state_at(76.2).psi - psi).abs() < 1e-12);
     // Positions along a mesh approach the joint from both sides.
     let nodes: Vec<_> = Mesh::new(&t, 0.001).iter().collect();
     for w in nodes.windows(2) {
@@ -251,11 +294,141 @@ fn reverse_spiral_limits_at_the_inflection() {
         &[point(0.0, -0.01, 0.0, 0.0), point(100.0, 0.01, 0.0, 0.01)],
         Settings::default(),
     );
-    let seg = &t.segments[0];
+    let seg = &t.segments()[0];
     let right = seg.state(50.0, Limit::Right, 9.81);
     let left = seg.state(50.0, Limit::Left, 9.81);
     assert_eq!(right.c_h, 0.0);
     assert_eq!(right.phi_frenet, -FRAC_PI_2);
     assert_eq!(left.phi_frenet, FRAC_PI_2);
     assert!(right.kappa > 0.0 && left.kappa < 0.0);
+}
+
+/// A 10 km line whose transitions all follow `shape`: tangent, transition
+/// to R = 600 m, curve, transition out, tangent, reverse transition to
+/// R = −900 m, curve, transition out; θ on circular vertical arcs.
+fn shaped_line(shape: &str) -> Vec<trackprep::input::TableRow> {
+    use trackprep::input::{TableRow, Transition};
+    let t = Transition::from_name(shape).unwrap();
+    let rows = [
+        (0.0, 0.0, 0.0),
+        (1000.0, 0.0, 0.004),
+        (1300.0, 1.0 / 600.0, 0.004),
+        (3300.0, 1.0 / 600.0, -0.006),
+        (3600.0, 0.0, -0.006),
+        (5000.0, 0.0, 0.002),
+        (5400.0, -1.0 / 900.0, 0.002),
+        (9000.0, -1.0 / 900.0, 0.0),
+        (10000.0, 0.0, 0.0),
+    ];
+    let last = rows.len() - 1;
+    rows.iter()
+        .enumerate()
+        .map(|(i, &(s, c, theta))| TableRow {
+            s,
+            curvature: Some(c),
+            superelevation: Some(0.0),
+            theta: Some(theta),
+            transition: (i < last).then_some(t),
+            ..TableRow::default()
+        })
+        .collect()
+}
+
+/// C_H and θ of `shaped_line` at distance `s`, written out from SPEC section 6.
+fn shaped_line_at(shape: &str, rows: &[trackprep::input::TableRow], s: f64) -> (f64, f64) {
+    use std::f64::consts::PI;
+    let k = rows
+        .windows(2)
+        .position(|w| s <= w[1].s)
+        .unwrap_or(rows.len() - 2);
+    let (a, b) = (&rows[k], &rows[k + 1]);
+    let x = (s - a.s) / (b.s - a.s);
+    let f = match shape {
+        "clothoid" => x,
+        "bloss" => 3.0 * x * x - 2.0 * x * x * x,
+        "cosine" => (1.0 - (PI * x).cos()) / 2.0,
+        "sine" => x - (2.0 * PI * x).sin() / (2.0 * PI),
+        "helmert" if x <= 0.5 => 2.0 * x * x,
+        "helmert" => 1.0 - 2.0 * (1.0 - x) * (1.0 - x),
+        _ => unreachable!(),
+    };
+    let (c0, c1) = (a.curvature.unwrap(), b.curvature.unwrap());
+    let (t0, t1) = (a.theta.unwrap(), b.theta.unwrap());
+    (c0 + (c1 - c0) * f, t0 + (t1 - t0) * x)
+}
+
+#[test]
+fn every_shape_positions_over_10_km_agree_with_runge_kutta_within_1e_7_m() {
+    use trackprep::input::Stationing;
+    for stationing in [Stationing::Arc, Stationing::Horizontal] {
+        for shape in ["clothoid", "bloss", "cosine", "sine", "helmert"] {
+            let rows = shaped_line(shape);
+            let input = trackprep::input::TrackInput::from_rows(
+                shape,
+                std::path::Path::new(shape),
+                rows.clone(),
+                Settings {
+                    spacing: 50.0,
+                    stationing,
+                    ..Settings::default()
+                },
+            )
+            .unwrap();
+            let track = input.track();
+            let nodes: Vec<_> = Mesh::new(&track, 50.0).iter().collect();
+            // Classical Runge–Kutta in the station t, h ≈ 0.05 m, node to node: with arc
+            // stations ψ' = C_H cos θ, r' = t(ψ, θ); with horizontal ones (θ a circular
+            // vertical arc, sin θ linear in u) dψ/du = C_H, dr/du = (cos ψ, sin ψ, tan θ).
+            let rate = |t: f64, psi: f64| {
+                let (c_h, theta) = shaped_line_at(shape, &rows, t);
+                match stationing {
+                    Stationing::Arc => [
+                        c_h * theta.cos(),
+                        psi.cos() * theta.cos(),
+                        psi.sin() * theta.cos(),
+                        theta.sin(),
+                    ],
+                    Stationing::Horizontal => {
+                        let k = rows
+                            .windows(2)
+                            .position(|w| t <= w[1].s)
+                            .unwrap_or(rows.len() - 2);
+                        let (a, b) = (&rows[k], &rows[k + 1]);
+                        let x = (t - a.s) / (b.s - a.s);
+                        let (s0, s1) = (a.theta.unwrap().sin(), b.theta.unwrap().sin());
+                        let theta = (s0 + (s1 - s0) * x).asin();
+                        [c_h, psi.cos(), psi.sin(), theta.tan()]
+                    }
+                }
+            };
+            let mut y = [0.0f64; 4];
+            let mut t = 0.0;
+            let mut worst = 0.0f64;
+            for node in &nodes {
+                let target = node.state.station;
+                let n = ((target - t) / 0.05).ceil().max(1.0) as usize;
+                let h = (target - t) / n as f64;
+                for _ in 0..n {
+                    let k1 = rate(t, y[0]);
+                    let k2 = rate(t + h / 2.0, y[0] + h / 2.0 * k1[0]);
+                    let k3 = rate(t + h / 2.0, y[0] + h / 2.0 * k2[0]);
+                    let k4 = rate(t + h, y[0] + h * k3[0]);
+                    for j in 0..4 {
+                        y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                    }
+                    t += h;
+                }
+                t = target;
+                let dv = Vector3::from(node.position) - Vector3::new(y[1], y[2], y[3]);
+                let d = dv.norm();
+                worst = worst.max(d);
+                assert!(
+                    (node.state.psi - y[0]).abs() < 1e-10,
+                    "{shape}, {stationing:?}: ψ at station {target}"
+                );
+            }
+            eprintln!("{shape}, {stationing:?} stations: largest position difference over 10 km {worst:.2e} m");
+            assert!(worst < 1e-7, "{shape}: {worst} m");
+        }
+    }
 }

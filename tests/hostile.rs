@@ -377,8 +377,8 @@ fn a_toml_with_many_inline_points_reads_in_linear_time() {
     let dir = tempfile::tempdir().unwrap();
     let toml = write(dir.path(), "many.toml", &text);
     let input = trackprep::input::read_track(&toml, &Default::default()).unwrap();
-    assert_eq!(input.points.len(), 20_000);
-    assert_eq!(input.points[19_999].origin.line, 19_999 * 4 + 2);
+    assert_eq!(input.rows.len(), 20_000);
+    assert_eq!(input.rows[19_999].origin.line, 19_999 * 4 + 2);
 }
 
 #[test]

@@ -5,10 +5,9 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
-use trackprep::geometry::Track;
+use trackprep::columns::{Col, NodeRow};
 use trackprep::input::{read_track, SettingsOverride};
 use trackprep::mesh::Mesh;
-use trackprep::output::mcap::records::NodeRecord;
 use trackprep::plot::thin::{MAX_JOINTS, MAX_RECORDS, MAX_RUNS};
 use trackprep::plot::{
     render_png, render_svg, FigureId, PanelFrame, PlotData, RenderOptions, Theme,
@@ -24,7 +23,7 @@ fn trackprep() -> Command {
 
 fn table1() -> PlotData {
     let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
-    PlotData::from_track(&input.name, &Track::new(&input), input.settings.spacing)
+    PlotData::from_track(&input.name, &input.track(), input.settings.spacing)
 }
 
 /// Width and height from a PNG's IHDR chunk, after checking the signature.
@@ -239,12 +238,12 @@ fn svg_lines_are_the_node_data_broken_at_the_joints() {
             run.segment
         );
         for (&(s, phi), node) in line.iter().zip(&run.samples) {
-            assert!((s - node.s).abs() <= 1.5 * dx, "s {s} vs {}", node.s);
+            assert!((s - node.s()).abs() <= 1.5 * dx, "s {s} vs {}", node.s());
             assert!(
-                (phi - node.phi_frenet).abs() <= 1.5 * dy,
+                (phi - node.at(Col::PhiFrenet)).abs() <= 1.5 * dy,
                 "φ {phi} vs {} at s = {}",
-                node.phi_frenet,
-                node.s
+                node.at(Col::PhiFrenet),
+                node.s()
             );
         }
     }
@@ -308,7 +307,7 @@ fn png_rows_show_a_known_constant_curvature() {
     )
     .unwrap();
     let input = read_track(&table, &SettingsOverride::default()).unwrap();
-    let data = PlotData::from_track("curve", &Track::new(&input), 1.0);
+    let data = PlotData::from_track("curve", &input.track(), 1.0);
     assert!(data.joints.is_empty());
     let options = RenderOptions {
         width: 800,
@@ -440,7 +439,7 @@ fn bad_input_exits_2_and_writes_nothing() {
 /// Table 1 meshed at `spacing`.
 fn table1_at(spacing: f64) -> PlotData {
     let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
-    PlotData::from_track(&input.name, &Track::new(&input), spacing)
+    PlotData::from_track(&input.name, &input.track(), spacing)
 }
 
 /// A table of `points` points 1 m apart whose C_H goes a, a, b, b, a, …: curves and spirals in turn.
@@ -479,8 +478,8 @@ fn a_long_track_keeps_a_bounded_number_of_points_and_every_extreme() {
     // Each run still starts at its right-hand and ends at its left-hand limits.
     let ends = [(0.0, 30.48), (30.48, 45.72), (45.72, 76.2)];
     for (run, (a, b)) in big.runs.iter().zip(ends) {
-        assert!((run.samples[0].s - a).abs() < 1e-9);
-        assert!((run.samples.last().unwrap().s - b).abs() < 1e-9);
+        assert!((run.samples[0].s() - a).abs() < 1e-9);
+        assert!((run.samples.last().unwrap().s() - b).abs() < 1e-9);
     }
     // The axes, set by each quantity's extremes, are those of the 1 m mesh
     // (the extremes lie at the joints and ends, nodes of both meshes).
@@ -522,14 +521,14 @@ fn a_long_track_keeps_a_bounded_number_of_points_and_every_extreme() {
 #[test]
 fn a_one_node_spike_in_a_long_node_stream_stays_visible() {
     let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
-    let track = Track::new(&input);
+    let track = input.track();
     let mesh = Mesh::new(&track, 1e-3);
     assert!(mesh.len() > MAX_RECORDS);
     let spike = 50_001;
     let records = mesh.iter().enumerate().map(|(i, n)| {
-        let mut r = NodeRecord::from(&n);
+        let mut r = NodeRow::from(&n);
         if i == spike {
-            r.phi_frenet = 2.0;
+            r.set(Col::PhiFrenet, 2.0);
         }
         r
     });
@@ -554,7 +553,7 @@ fn a_track_with_many_joints_draws_bounded_lines_marks_and_files() {
     let dir = tempfile::tempdir().unwrap();
     let table = alternating_table(dir.path(), 20_001);
     let input = read_track(&table, &SettingsOverride::default()).unwrap();
-    let data = PlotData::from_track("alternating", &Track::new(&input), 1.0);
+    let data = PlotData::from_track("alternating", &input.track(), 1.0);
     assert_eq!(
         (data.node_count, data.segment_count, data.joint_count),
         (20_001, 20_000, 19_999)
@@ -621,7 +620,7 @@ fn a_node_file_with_many_joints_plots_as_its_track() {
     )
     .unwrap();
     let input = read_track(&table, &SettingsOverride::default()).unwrap();
-    let from_track = PlotData::from_track("alternating", &Track::new(&input), 0.04);
+    let from_track = PlotData::from_track("alternating", &input.track(), 0.04);
     assert_eq!(from_file.node_count, from_track.node_count);
     assert_eq!(from_file.joint_count, 3_000);
     assert!(from_file.left_limits);
@@ -638,12 +637,12 @@ fn a_node_file_with_many_joints_plots_as_its_track() {
 fn a_quantity_undefined_at_every_other_node_still_makes_a_small_file() {
     // A hostile node file: a line broken at every node would be one SVG element per node.
     let input = read_track(Path::new("data/table1.toml"), &SettingsOverride::default()).unwrap();
-    let track = Track::new(&input);
+    let track = input.track();
     let mesh = Mesh::new(&track, 1e-3);
     let records = mesh.iter().enumerate().map(|(i, n)| {
-        let mut r = NodeRecord::from(&n);
+        let mut r = NodeRow::from(&n);
         if i % 2 == 1 {
-            r.balance_speed_track = None;
+            r.set(Col::BalanceSpeedTrack, f64::NAN);
         }
         r
     });

@@ -3,7 +3,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use trackprep::geometry::{tangent, Track};
+use trackprep::geometry::tangent;
 use trackprep::input::{Location, Settings, TablePoint};
 use trackprep::mesh::Mesh;
 use trackprep::report::joints;
@@ -48,7 +48,7 @@ proptest! {
 
     #[test]
     fn frames_are_orthonormal_and_right_handed(points in tables(), spacing in 0.3f64..7.0) {
-        let track = Track::from_points(&points, Settings::default());
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
         for node in Mesh::new(&track, spacing).iter() {
             let st = node.state;
             let [w, x, y, z] = st.quaternion;
@@ -68,10 +68,10 @@ proptest! {
 
     #[test]
     fn mesh_rules_hold(points in tables(), spacing in 0.2f64..50.0) {
-        let track = Track::from_points(&points, Settings::default());
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
         let mesh = Mesh::new(&track, spacing);
         let nodes: Vec<_> = mesh.iter().collect();
-        let expected: usize = track.segments.iter().map(|s| (s.length() / spacing * (1.0 - 1e-12)).ceil() as usize).sum();
+        let expected: usize = track.segments().iter().map(|s| (s.length() / spacing * (1.0 - 1e-12)).ceil() as usize).sum();
         prop_assert_eq!(nodes.len(), expected + 1);
         prop_assert_eq!(nodes[0].state.s, points[0].s);
         prop_assert_eq!(nodes.last().unwrap().state.s, points.last().unwrap().s);
@@ -81,11 +81,13 @@ proptest! {
             prop_assert!(node.is_some(), "point {} at s = {} is not a node", k, p.s);
             prop_assert_eq!(node.unwrap().segment, k);
         }
-        // |κ| ≤ √(C_H² + C_V²) in every segment.
-        let max_curvature = track
-            .segments
-            .iter()
-            .map(|g| g.c_h[0].abs().max(g.c_h[1].abs()).hypot(g.c_v()))
+        // |κ| ≤ √(C_H² + C_V²) in every segment, from the table itself.
+        let max_curvature = points
+            .windows(2)
+            .map(|w| {
+                let c_v = (w[1].theta - w[0].theta) / (w[1].s - w[0].s);
+                w[0].curvature.abs().max(w[1].curvature.abs()).hypot(c_v)
+            })
             .fold(0.0, f64::max);
         for w in nodes.windows(2) {
             let h = w[1].state.s - w[0].state.s;
@@ -98,17 +100,29 @@ proptest! {
     }
 
     #[test]
-    fn joint_nodes_carry_the_right_hand_limits(points in tables(), spacing in 0.2f64..20.0) {
-        let track = Track::from_points(&points, Settings::default());
+    fn joint_values_are_the_one_sided_limits_of_their_neighbours(points in tables(), spacing in 0.2f64..20.0) {
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
         let mesh = Mesh::new(&track, spacing);
         let report = joints(&track);
         prop_assert_eq!(report.len(), points.len() - 2);
         let nodes: Vec<_> = mesh.iter().collect();
         for j in &report {
+            // The node at a joint carries the right-hand values (SPEC section 3).
             let node = nodes.iter().find(|n| n.state.s == j.s).unwrap();
-            prop_assert_eq!(node.state, j.right);
-            prop_assert_eq!(j.left.psi, j.right.psi);
-            prop_assert_eq!(j.left.theta, j.right.theta);
+            prop_assert_eq!(node.segment, j.index);
+            // Each side is the limit of the values just beside the joint, on its side.
+            let eps = 1e-7;
+            let after = track.state_at(j.s + eps);
+            let before = track.state_at(j.s - eps);
+            for (limit, near) in [(&j.right, &after), (&j.left, &before)] {
+                prop_assert!((limit.c_h - near.c_h).abs() < 1e-8);
+                prop_assert!((limit.theta - near.theta).abs() < 1e-8);
+                prop_assert!((limit.psi - near.psi).abs() < 1e-8);
+                // φ_frenet at C_H = 0 is the limit of atan(−C_V/(C_H cos²θ)) there.
+                let tol = if limit.c_h == 0.0 && limit.c_v != 0.0 { 1e-2 } else { 1e-6 };
+                prop_assert!((limit.phi_frenet - near.phi_frenet).abs() < tol,
+                    "φ at joint {}: {} vs {} beside it", j.index, limit.phi_frenet, near.phi_frenet);
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use trackprep::geometry::{SegmentKind, Track};
+use trackprep::geometry::SegmentKind;
 use trackprep::input::{Location, Settings, TablePoint};
 use trackprep::mesh::{Mesh, Node};
 
@@ -86,7 +86,7 @@ fn finite_state(n: &Node) -> bool {
 }
 
 fn nodes(points: &[TablePoint], settings: Settings, spacing: f64) -> Vec<Node> {
-    let track = Track::from_points(points, settings);
+    let track = trackprep::input::track_of(points, settings).unwrap();
     Mesh::new(&track, spacing).iter().collect()
 }
 
@@ -145,9 +145,9 @@ proptest! {
     #[test]
     fn reversing_a_track_retraces_it(points in extreme_tables()) {
         let spacing = spacing_for(&points);
-        let track = Track::from_points(&points, Settings::default());
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
         let end_s = points.last().unwrap().s;
-        let last = track.segments.last().unwrap();
+        let last = track.segments().last().unwrap();
         let reversed_points: Vec<_> = points.iter().rev()
             .map(|p| pt(end_s - p.s, -p.curvature, -p.superelevation, -p.theta))
             .collect();
@@ -193,8 +193,8 @@ proptest! {
     #[test]
     fn angles_integrate_their_curvatures(points in extreme_tables()) {
         // ψ' = C_H cosθ and θ' = C_V: the trapezoid rule over a fine mesh, within its O(h²) error.
-        let track = Track::from_points(&points, Settings::default());
-        for seg in &track.segments {
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
+        for (seg, w) in track.segments().iter().zip(points.windows(2)) {
             let n = 400;
             let h = seg.length() / n as f64;
             let mut psi = seg.psi_start;
@@ -203,17 +203,20 @@ proptest! {
                 let f = |u: f64| seg.c_h_at(u) * seg.theta_at(u).cos();
                 psi += (f(u0) + f(u1)) * h / 2.0;
             }
-            let bound = 1e-6 * (1.0 + seg.c_h[0].abs().max(seg.c_h[1].abs()) * seg.length());
+            let bound = 1e-6 * (1.0 + w[0].curvature.abs().max(w[1].curvature.abs()) * seg.length());
             prop_assert!((seg.psi_at(seg.length()) - psi).abs() < bound,
                 "ψ {} vs trapezoid {} on segment {}", seg.psi_at(seg.length()), psi, seg.index);
-            prop_assert!((seg.theta_at(seg.length()) - (seg.theta[0] + seg.c_v() * seg.length())).abs() < 1e-12);
+            // θ reaches the table's next value, C_V = Δθ/L on the way.
+            prop_assert!((seg.theta_at(seg.length()) - w[1].theta).abs() < 1e-12);
+            let c_v = (w[1].theta - w[0].theta) / (w[1].s - w[0].s);
+            prop_assert!((seg.state(seg.length() / 2.0, trackprep::geometry::Limit::Right, 9.81).c_v - c_v).abs() < 1e-15);
         }
     }
 
     #[test]
     fn curvature_and_torsion_match_finite_differences(points in extreme_tables()) {
-        let track = Track::from_points(&points, Settings::default());
-        for seg in track.segments.iter().filter(|s| s.length() > 5.0 && s.kind != SegmentKind::Tangent) {
+        let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
+        for seg in track.segments().iter().filter(|s| s.length() > 5.0 && s.kind != SegmentKind::Tangent) {
             let h = 0.02 * (seg.length() / 10.0).min(1.0);
             let u = seg.length() / 2.0;
             let r: Vec<Vector3<f64>> = (-3..=3).map(|k| seg.position_at(u + k as f64 * h)).collect();
@@ -251,8 +254,8 @@ fn a_table_of_a_million_points_is_accepted() {
         &Settings::default(),
     )
     .unwrap();
-    let track = Track::from_points(&points, Settings::default());
-    assert_eq!(track.segments.len(), 999_999);
+    let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
+    assert_eq!(track.segments().len(), 999_999);
     let mesh = Mesh::new(&track, 1.0);
     assert_eq!(mesh.len(), 1_000_000);
     assert!(mesh.iter().all(|n| finite_state(&n)));

@@ -2,17 +2,18 @@
 //! evaluate its joints and a bounded number of nodes, asserting only finite values.
 
 use std::path::Path;
-use trackprep::geometry::Track;
-use trackprep::input::{validate::check_points, Settings, TablePoint};
+use trackprep::input::{Settings, TablePoint, TableRow, TrackInput};
 use trackprep::mesh::Mesh;
 
-pub fn exercise(points: &[TablePoint], settings: Settings) {
-    if check_points(Path::new("fuzz"), points, &settings).is_err() {
+/// Rows of a table (any shapes, stationing and bank interpolation the settings name).
+pub fn exercise_rows(rows: Vec<TableRow>, settings: Settings) {
+    let Ok(input) = TrackInput::from_rows("fuzz", Path::new("fuzz"), rows, settings) else {
         return;
-    }
-    let track = Track::from_points(points, settings);
+    };
+    let track = input.track();
     for joint in trackprep::report::joints(&track) {
         assert!(joint.left.kappa.is_finite() && joint.right.phi_frenet.is_finite());
+        assert!(joint.left.c_h_rate.is_finite() && joint.right.phi_linear_rate.is_finite());
     }
     let mesh = Mesh::new(&track, settings.spacing);
     let mut nodes = Vec::new();
@@ -23,6 +24,12 @@ pub fn exercise(points: &[TablePoint], settings: Settings) {
             "position at s = {}",
             n.state.s
         );
-        assert!(n.state.tau_frenet.is_finite() && n.state.psi.is_finite());
+        assert!(n.state.tau_frenet.is_finite() && n.state.psi.is_finite() && n.state.s.is_finite());
     }
+}
+
+/// Fully given points.
+#[allow(dead_code)]
+pub fn exercise(points: &[TablePoint], settings: Settings) {
+    exercise_rows(points.iter().copied().map(TableRow::from).collect(), settings);
 }

@@ -3,7 +3,8 @@
 
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;
-use trackprep::output::mcap::records::{joint_from_json, NodeRecord};
+use trackprep::columns::NodeRow;
+use trackprep::output::mcap::records::joint_from_json;
 
 fuzz_target!(|data: &[u8]| {
     let path = Path::new("fuzz.mcap");
@@ -13,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
         |topic, _, msg| {
             match topic {
                 "/track/nodes" => {
-                    let _ = serde_json::from_slice::<NodeRecord>(msg);
+                    let _ = serde_json::from_slice::<NodeRow>(msg);
                 }
                 _ => {
                     if let Ok(v) = serde_json::from_slice(msg) {

@@ -1,5 +1,5 @@
-//! convert's survey reader (si, metric and us layouts chosen by header) and,
-//! for sampled geometry, the fit: any bytes give a table or an error, never a
+//! convert's survey reader (si, metric and us layouts chosen by header) and
+//! the sampled fit of what it read: any bytes give a table or an error, never a
 //! panic, a hang or a huge allocation.
 #![no_main]
 
@@ -20,12 +20,16 @@ fuzz_target!(|data: &[u8]| {
     let Ok(read) = read_points(path, text, None) else {
         return;
     };
-    match read.kind {
-        InputKind::Table => common::exercise(&read.points, Settings::default()),
-        InputKind::Sampled => {
-            if let Ok(fitted) = fit(path, &read.points, &FitOptions::default()) {
-                common::exercise(&fitted.points, Settings::default());
-            }
+    if read.kind == InputKind::Table {
+        common::exercise_rows(read.rows.clone(), Settings::default());
+    }
+    // `--sampled` fits any CSV, so every table read is also fitted.
+    let Ok(points) = read.points(path) else {
+        return;
+    };
+    if points.len() <= 20_000 {
+        if let Ok(fitted) = fit(path, &points, &FitOptions::default()) {
+            common::exercise(&fitted.points, Settings::default());
         }
     }
 });

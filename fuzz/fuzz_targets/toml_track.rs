@@ -17,6 +17,8 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     if let Ok(parsed) = trackprep::input::toml::parse_toml(Path::new("fuzz.toml"), text) {
-        common::exercise(&parsed.points, parsed.settings);
+        if trackprep::input::validate::check_settings(&parsed.settings).is_ok() {
+            common::exercise_rows(parsed.rows, parsed.settings);
+        }
     }
 });

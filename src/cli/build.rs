@@ -12,12 +12,14 @@ use std::process::ExitCode;
 #[command(
     after_help = "Writes <name>.nodes.csv (one row per node) and <name>.joints.csv \
 (left/right limits and jumps at every joint), or <name>.mcap with --format mcap, \
-<name> being the input's file stem. \
-Options given here override the TOML file's [settings]."
+<name> being the input's file stem, all or none of them. \
+Options given here override the TOML file's [settings]. Transition shapes, vertical \
+laws, stationing and bank interpolation: docs/transitions.md."
 )]
 pub struct BuildArgs {
     /// Track input: a TOML track file (.toml) or a CSV segment table
-    /// (columns s [m], curvature [1/m], superelevation [m], optional theta [rad] or grade [-]).
+    /// (columns s [m], curvature [1/m], superelevation [m], optional theta [rad] or grade [-],
+    /// and the shapes of docs/transitions.md: transition, cant_transition, h [m], vertical, c_v [1/m]).
     pub input: PathBuf,
     /// Folder for the output files [default: the input's folder].
     #[arg(long, value_name = "DIR")]
@@ -44,9 +46,9 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
             "{}: {} segments, {} m, {} nodes at ≤ {} m spacing\n",
             outcome.input.name,
             outcome.segments,
-            crate::output::number::format_f64(outcome.length),
+            crate::number::format_f64(outcome.length),
             outcome.node_count,
-            crate::output::number::format_f64(settings.spacing)
+            crate::number::format_f64(settings.spacing)
         );
         for path in &outcome.written {
             text.push_str(&format!("wrote {}\n", path.display()));

@@ -21,7 +21,8 @@ when |b - a| > atol + rtol * max(|a|, |b|); a value defined on one side and unde
 empty field) on the other always differs. Tolerances are in each quantity's unit.
 
 Quantities: c_h, c_v, kappa, phi_frenet, phi_linear, tau_frenet, tau_linear, n_z, \
-n_z_linear, balance_speed_frenet, balance_speed_linear, balance_speed_track.
+n_z_linear, balance_speed_frenet, balance_speed_linear, balance_speed_track, c_h_rate, \
+phi_linear_rate.
 
 Exit codes: 0 no failing change, 1 a failing change (by --fail-on or --max-jump), \
 2 error (unreadable or malformed file, different column sets, bad option).

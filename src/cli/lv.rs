@@ -19,7 +19,7 @@ use crate::lv::estimate;
 use crate::lv::inverse::{self, ClimbProfile, PrescribedClimb};
 use crate::lv::nadal::{self, ClimbVelocity, FrictionSense};
 use crate::lv::timeseries;
-use crate::output::number::{format_f64, push_f64, push_opt};
+use crate::number::{format_f64, push_f64, push_opt};
 use crate::{Error, InputError};
 
 /// Which way the flange component of friction acts on the wheel.
@@ -489,29 +489,22 @@ fn curvature(args: &ClimbArgs) -> Result<f64, Error> {
         }
         return Ok(1.0 / r);
     }
-    if let (Some(path), Some(s)) = (&args.track, args.station) {
-        let input = crate::input::read_track(path, &Default::default())?;
-        let track = crate::geometry::track::Track::new(&input);
-        let (first, last) = match (track.segments.first(), track.segments.last()) {
-            (Some(a), Some(b)) => (a.s_start, b.s_end),
-            _ => return Err(Error::Usage(format!("{}: no segments", path.display()))),
-        };
-        if !s.is_finite() || s < first || s > last {
+    if let (Some(path), Some(station)) = (&args.track, args.station) {
+        let track = crate::input::read_track(path, &Default::default())?.track();
+        let (first, last) = track.stations();
+        if !station.is_finite() || station < first || station > last {
             return Err(Error::Usage(format!(
-                "--station {s} m lies outside {} ({first} to {last} m)",
-                path.display()
+                "--station {} m lies outside {} ({} to {} m)",
+                format_f64(station),
+                path.display(),
+                format_f64(first),
+                format_f64(last)
             )));
         }
-        // The segment that starts at or before s (right-hand limit at a joint, as the mesh does).
-        let seg = track
-            .segments
-            .iter()
-            .rev()
-            .find(|g| g.s_start <= s)
-            .expect("s within the track");
         // The model's flange faces the curve centre: it describes the outer
-        // (flanging) wheel whichever way the curve turns, so |C_H| is used.
-        return Ok(seg.c_h_at(s - seg.s_start).abs());
+        // (flanging) wheel whichever way the curve turns, so |C_H| is used;
+        // at a joint, the right-hand limit, as the mesh takes it.
+        return Ok(track.state_at(station).c_h.abs());
     }
     Ok(0.0)
 }

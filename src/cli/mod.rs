@@ -71,6 +71,12 @@ pub struct SettingsArgs {
     /// Track bank angle from cant: asin(e/B) or atan(e/B) [default: asin, or the TOML's].
     #[arg(long, value_name = "FORMULA")]
     pub bank_formula: Option<crate::input::BankFormula>,
+    /// Which follows the cant shape: the bank angle φ_t (angle) or the cant e itself (cant) [default: angle, or the TOML's].
+    #[arg(long, value_name = "WHICH")]
+    pub bank_interpolation: Option<crate::input::BankInterpolation>,
+    /// What the table's s is: the 3D arc length (arc) or the horizontal distance u (horizontal) [default: arc, or the TOML's].
+    #[arg(long, value_name = "WHICH")]
+    pub stationing: Option<crate::input::Stationing>,
 }
 
 impl SettingsArgs {
@@ -81,6 +87,8 @@ impl SettingsArgs {
             cant_base: self.cant_base,
             gravity: self.gravity,
             bank_formula: self.bank_formula,
+            bank_interpolation: self.bank_interpolation,
+            stationing: self.stationing,
         }
     }
 }

@@ -312,7 +312,19 @@ pub fn run(
                         source: None,
                         status: Status::Failed(e),
                     },
-                    None => one(path, options, &lock, &inputs),
+                    None => {
+                        // On a terminal, a long sampled fit shows how far it is.
+                        let fitting = |f: f64| {
+                            if let Some(bar) = &bar {
+                                bar.set_message(format!(
+                                    "{}: fitting {:.0} %",
+                                    path.display(),
+                                    f * 100.0
+                                ));
+                            }
+                        };
+                        one(path, options, &lock, &inputs, &fitting)
+                    }
                 };
                 let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                 let status = match &result.status {
@@ -345,7 +357,13 @@ pub fn run(
 }
 
 /// One file: skipped if up to date, else converted, a panic caught as a failure.
-fn one(path: &Path, options: &Options, lock: &OutputLock, inputs: &Inputs) -> FileResult {
+fn one(
+    path: &Path,
+    options: &Options,
+    lock: &OutputLock,
+    inputs: &Inputs,
+    progress: &(dyn Fn(f64) + Sync),
+) -> FileResult {
     if !options.force && up_to_date(path, options) {
         return FileResult {
             path: path.to_path_buf(),
@@ -354,7 +372,7 @@ fn one(path: &Path, options: &Options, lock: &OutputLock, inputs: &Inputs) -> Fi
         };
     }
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        convert_file(path, options, lock, inputs)
+        convert_file(path, options, lock, inputs, progress)
     }));
     let (source, status) = match outcome {
         Ok(Ok((source, converted))) => (Some(source), Status::Converted(converted)),

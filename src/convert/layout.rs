@@ -30,9 +30,9 @@
 //! ```
 
 use crate::error::{Error, InputError};
-use crate::input::csv::{parse_number, parse_table, Quantity, COLUMN_NAMES};
+use crate::input::csv::{parse_number, parse_rows, Quantity, COLUMN_NAMES};
 use crate::input::units::{AngleUnit, CantUnit, CurvatureUnit, DegreeDefinition, LengthUnit};
-use crate::input::{line_column, Location, TablePoint, Units};
+use crate::input::{line_column, Location, TablePoint, TableRow, Units};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -408,7 +408,26 @@ pub struct ReadPoints {
     /// Table or sampled.
     pub kind: InputKind,
     /// The rows in file order, SI; not yet checked against the table rules.
-    pub points: Vec<TablePoint>,
+    pub rows: Vec<TableRow>,
+}
+
+impl ReadPoints {
+    /// The rows as fully given points, for the sampled fit; `Err` names the first row that is not one.
+    pub fn points(&self, file: &Path) -> Result<Vec<TablePoint>, InputError> {
+        self.rows
+            .iter()
+            .map(|r| {
+                r.point().ok_or_else(|| {
+                    InputError::new(
+                        file,
+                        r.origin.line,
+                        1,
+                        "sampled geometry needs curvature and superelevation on every row, and no shape columns",
+                    )
+                })
+            })
+            .collect()
+    }
 }
 
 /// Splits one line into fields: `delimiter` separates them, double quotes may
@@ -494,7 +513,7 @@ pub fn read_points(file: &Path, text: &str, mapping: Option<&Layout>) -> Result<
             read_with(file, text, l, header_line, &names)
         }
         _ => {
-            let points = parse_table(file, text, &Units::default()).map_err(|e| match e {
+            let rows = parse_rows(file, text, &Units::default()).map_err(|e| match e {
                 Error::Input(mut ie) if si_score(&names) == 0 => {
                     ie.message = format!(
                         "{}; or the metric layout (chainage, radius, cant, optionally gradient), \
@@ -509,7 +528,7 @@ pub fn read_points(file: &Path, text: &str, mapping: Option<&Layout>) -> Result<
             Ok(ReadPoints {
                 layout: SI,
                 kind: InputKind::Table,
-                points,
+                rows,
             })
         }
     }
@@ -611,7 +630,7 @@ fn read_with(
     Ok(ReadPoints {
         layout: layout.name,
         kind: layout.kind,
-        points,
+        rows: points.into_iter().map(TableRow::from).collect(),
     })
 }
 
@@ -668,14 +687,14 @@ mod tests {
         )
         .unwrap();
         assert_eq!(r.layout, "metric");
-        assert_eq!(r.points[1].s, 1200.5);
-        assert_eq!(r.points[1].curvature, -0.002);
-        assert_eq!(r.points[1].superelevation, 0.15);
-        assert_eq!(r.points[1].origin.line, 5);
+        assert_eq!(r.rows[1].s, 1200.5);
+        assert_eq!(r.rows[1].curvature, Some(-0.002));
+        assert_eq!(r.rows[1].superelevation, Some(0.15));
+        assert_eq!(r.rows[1].origin.line, 5);
         let r = read_points(f, "station,degree,superelevation\n1+50,0,1.5\n", None).unwrap();
         assert_eq!(r.layout, "us");
-        assert_eq!(r.points[0].s, 45.72);
-        assert_eq!(r.points[0].superelevation, 0.0381);
+        assert_eq!(r.rows[0].s, 45.72);
+        assert_eq!(r.rows[0].superelevation, Some(0.0381));
         let e = read_points(f, "chainage,radius,cant\n0+000,x,0\n", None).unwrap_err();
         assert_eq!(e.to_string(), "m.csv:2:2: radius: `x` is not a number");
         let e = read_points(f, "chainage,radius\n", None).unwrap_err();
@@ -708,7 +727,7 @@ mod tests {
         .unwrap();
         assert_eq!(r.layout, "mapping");
         assert_eq!(r.kind, InputKind::Sampled);
-        let p = r.points[0];
+        let p = r.rows[0].point().unwrap();
         assert_eq!(p.s, 1500.0);
         assert_eq!(p.curvature, -0.004);
         assert_eq!(p.superelevation, -0.1);

@@ -14,8 +14,7 @@ pub mod sampled;
 use crate::build::{stage_build, OutputOptions};
 use crate::error::Error;
 use crate::input::validate::check_points;
-use crate::input::{read_text, read_track, Settings, SettingsOverride, TablePoint, TrackInput};
-use crate::output::number::format_f64;
+use crate::input::{read_text, read_track, Settings, SettingsOverride, TableRow, TrackInput};
 use crate::output::{Inputs, OutputLock, OutputSet};
 use crate::report::JointRow;
 use layout::{InputKind, Mapping};
@@ -130,6 +129,15 @@ pub struct ReadSource {
 
 /// Reads a source as what it is and validates it; nothing is written.
 pub fn read_source(path: &Path, options: &Options) -> Result<ReadSource, Failure> {
+    read_source_with_progress(path, options, &|_| {})
+}
+
+/// [`read_source`], reporting the fraction done of a sampled fit to `progress`.
+pub fn read_source_with_progress(
+    path: &Path,
+    options: &Options,
+    progress: &(dyn Fn(f64) + Sync),
+) -> Result<ReadSource, Failure> {
     let unknown = |error: Error| Failure {
         source: None,
         error,
@@ -159,21 +167,21 @@ pub fn read_source(path: &Path, options: &Options) -> Result<ReadSource, Failure
         error,
     };
     let settings = options.overrides.apply(Settings::default());
-    check_points(path, &read.points, &settings).map_err(|e| fail(e.into()))?;
-    let (points, fit) = match kind {
-        InputKind::Table => (read.points, None),
+    let name = output_name(path);
+    let (input, fit) = match kind {
+        InputKind::Table => (
+            TrackInput::from_rows(&name, path, read.rows, settings).map_err(|e| fail(e.into()))?,
+            None,
+        ),
         InputKind::Sampled => {
-            let fit = sampled::fit(path, &read.points, &options.fit).map_err(|e| fail(e.into()))?;
-            check_points(path, &fit.points, &settings).map_err(|e| fail(e.into()))?;
-            (fit.points.clone(), Some(fit))
+            let samples = read.points(path).map_err(|e| fail(e.into()))?;
+            check_points(path, &samples, &settings).map_err(|e| fail(e.into()))?;
+            let fit = sampled::fit_with_progress(path, &samples, &options.fit, progress)
+                .map_err(|e| fail(e.into()))?;
+            let input = TrackInput::from_points(&name, path, &fit.points, settings)
+                .map_err(|e| fail(e.into()))?;
+            (input, Some(fit))
         }
-    };
-    let input = TrackInput {
-        name: output_name(path),
-        path: path.to_path_buf(),
-        points_path: path.to_path_buf(),
-        points,
-        settings,
     };
     Ok(ReadSource { source, input, fit })
 }
@@ -187,8 +195,9 @@ pub fn convert_file(
     options: &Options,
     lock: &OutputLock,
     inputs: &Inputs,
+    progress: &(dyn Fn(f64) + Sync),
 ) -> Result<(Source, Converted), Failure> {
-    let ReadSource { source, input, fit } = read_source(path, options)?;
+    let ReadSource { source, input, fit } = read_source_with_progress(path, options, progress)?;
     let fail = |error: Error| Failure {
         source: Some(source),
         error,
@@ -196,7 +205,7 @@ pub fn convert_file(
     let mut set = OutputSet::new(lock, inputs);
     let table_path = set.path(&format!("{}.table.csv", input.name));
     set.check(&table_path).map_err(fail)?;
-    let text = table_text(path, source, &input.points, fit.as_ref());
+    let text = table_text(path, source, &input.rows, fit.as_ref());
     let outcome = stage_build(input, &mut set, &options.output).map_err(fail)?;
     set.stage_bytes(&table_path, text.as_bytes())
         .map_err(fail)?;
@@ -236,7 +245,7 @@ pub fn worst_joint(joints: &[JointRow], quantity: &str) -> Option<WorstJoint> {
 pub fn table_text(
     path: &Path,
     source: Source,
-    points: &[TablePoint],
+    rows: &[TableRow],
     fit: Option<&sampled::Fit>,
 ) -> String {
     let mut text = format!(
@@ -248,8 +257,8 @@ pub fn table_text(
         text.push_str(&format!(
             "# fitted to {} samples: {} points, {} segments\n",
             fit.samples,
-            points.len(),
-            points.len() - 1
+            rows.len(),
+            rows.len() - 1
         ));
         for r in &fit.residuals {
             text.push_str(&format!(
@@ -261,16 +270,7 @@ pub fn table_text(
             ));
         }
     }
-    text.push_str("s,curvature,superelevation,theta\n");
-    for p in points {
-        text.push_str(&format!(
-            "{},{},{},{}\n",
-            format_f64(p.s),
-            format_f64(p.curvature),
-            format_f64(p.superelevation),
-            format_f64(p.theta)
-        ));
-    }
+    text.push_str(&crate::input::csv::table_text(rows));
     text
 }
 

@@ -55,7 +55,7 @@
 use crate::error::InputError;
 use crate::input::validate::MAX_ABS_S;
 use crate::input::{Location, TablePoint};
-use crate::output::number::format_f64;
+use crate::number::format_f64;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 use std::path::Path;
@@ -1414,23 +1414,6 @@ mod tests {
             .collect()
     }
 
-    /// xorshift64* and Box–Muller: reproducible normal noise.
-    struct Noise(u64);
-
-    impl Noise {
-        fn normal(&mut self) -> f64 {
-            let mut uniform = || {
-                self.0 ^= self.0 >> 12;
-                self.0 ^= self.0 << 25;
-                self.0 ^= self.0 >> 27;
-                ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5)
-                    / (1u64 << 53) as f64
-            };
-            let (u, v) = (uniform(), uniform());
-            (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-        }
-    }
-
     /// A synthetic main line sampled every `ds` metres from `start`, with
     /// noise of 3e-5 1/m, 2 mm and 2e-4 rad; and its true table.
     fn noisy_main_line(
@@ -1440,7 +1423,7 @@ mod tests {
         seed: u64,
     ) -> (Vec<TablePoint>, Vec<TablePoint>) {
         let truth = crate::synthetic::main_line(length, seed);
-        let mut noise = Noise(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+        let mut noise = crate::synthetic::Rng::new(seed);
         let mut k = 1;
         let samples = (0..(length / ds) as usize)
             .map(|i| {

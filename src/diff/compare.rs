@@ -283,6 +283,8 @@ mod tests {
             left_kind: SegmentKind::Tangent,
             right_kind: SegmentKind::Spiral,
             values: [[Some(1.0), Some(2.0), Some(1.0)]; QUANTITY_COUNT],
+            station: Some(s),
+            changed: None,
         }
     }
 

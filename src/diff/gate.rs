@@ -163,6 +163,8 @@ mod tests {
             left_kind: SegmentKind::Spiral,
             right_kind: SegmentKind::Curve,
             values,
+            station: Some(s),
+            changed: None,
         }
     }
 

@@ -13,19 +13,12 @@
 
 use super::{quantity_index, JointRow, Report, Side, SourceKind, QUANTITY_COUNT};
 use crate::error::{Error, InputError};
-use crate::geometry::{SegmentKind, Track};
-use crate::input::csv::{parse_number, Layout};
+use crate::geometry::Track;
+use crate::input::csv::Layout;
 use crate::input::{read_text, read_track, SettingsOverride};
-use crate::output::csv::NODE_HEADER;
+use crate::output::csv::JointsReader;
 use crate::report::{joints, Joint};
 use std::path::Path;
-
-/// The first four columns of a joints report, before the quantities.
-const JOINT_KEYS: [&str; 4] = ["joint", "s", "left_kind", "right_kind"];
-
-/// What a joints report header must hold, for messages.
-const EXPECTED_JOINT_COLUMNS: &str = "joint, s, left_kind, right_kind, then <q>_left, <q>_right \
-and <q>_jump for each quantity q (c_h, c_v, kappa, phi_frenet, …)";
 
 /// Reads a discontinuity report or builds a track input, whichever `path` is.
 pub fn read_report(path: &Path) -> Result<Report, Error> {
@@ -53,7 +46,7 @@ fn extension(path: &Path) -> Option<String> {
 /// Builds a track input in memory and takes its joints.
 fn read_track_input(path: &Path, kind: SourceKind) -> Result<Report, Error> {
     let input = read_track(path, &SettingsOverride::default())?;
-    let track = Track::new(&input);
+    let track = Track::new(&input.alignment);
     Ok(Report {
         path: path.to_path_buf(),
         kind,
@@ -100,9 +93,7 @@ fn parse_csv(path: &Path, text: &str) -> Result<Report, Error> {
     if is_node_header(&names) {
         return Err(node_file_error(path, line).into());
     }
-    let looks_like_joints = names
-        .iter()
-        .any(|n| *n == "joint" || value_column(n).is_some());
+    let looks_like_joints = names.iter().any(|n| is_joints_column(n));
     if looks_like_joints {
         return parse_joints(path, text);
     }
@@ -135,7 +126,11 @@ fn node_file_error(path: &Path, line: u64) -> InputError {
         Some(stem) => format!("give {stem}.joints.csv"),
         None => "give the <name>.joints.csv that `trackprep build` writes beside it".to_string(),
     };
-    let first = NODE_HEADER.split(',').take(5).collect::<Vec<_>>().join(",");
+    let first = crate::columns::NODE_COLUMNS[..5]
+        .iter()
+        .map(|c| c.name)
+        .collect::<Vec<_>>()
+        .join(",");
     InputError::new(
         path,
         line,
@@ -147,185 +142,27 @@ fn node_file_error(path: &Path, line: u64) -> InputError {
     )
 }
 
-/// The quantity and side of a `<q>_<side>` column name.
-fn value_column(name: &str) -> Option<(usize, Side)> {
-    let (q, side) = name.rsplit_once('_')?;
-    let side = Side::ALL.into_iter().find(|s| s.name() == side)?;
-    Some((quantity_index(q)?, side))
-}
-
-/// Which column (0-based) holds what.
-struct JointsLayout {
-    keys: [usize; 4],
-    values: [[Option<usize>; 3]; QUANTITY_COUNT],
-    width: usize,
-}
-
-impl JointsLayout {
-    fn from_header(path: &Path, line: u64, names: &[&str]) -> Result<JointsLayout, InputError> {
-        let mut keys: [Option<usize>; 4] = [None; 4];
-        let mut values = [[None; 3]; QUANTITY_COUNT];
-        for (i, name) in names.iter().enumerate() {
-            let slot = if let Some(k) = JOINT_KEYS.iter().position(|k| k == name) {
-                &mut keys[k]
-            } else if let Some((q, side)) = value_column(name) {
-                &mut values[q][side.index()]
-            } else {
-                return Err(InputError::new(
-                    path,
-                    line,
-                    i as u64 + 1,
-                    format!(
-                        "unknown column `{name}` in a joints report: expected {EXPECTED_JOINT_COLUMNS}"
-                    ),
-                ));
-            };
-            if let Some(first) = *slot {
-                return Err(InputError::new(
-                    path,
-                    line,
-                    i as u64 + 1,
-                    format!("column `{name}` repeats column {}: give it once", first + 1),
-                ));
-            }
-            *slot = Some(i);
-        }
-        let missing = |what: String| {
-            InputError::new(
-                path,
-                line,
-                names.len() as u64 + 1,
-                format!("missing column `{what}`: expected {EXPECTED_JOINT_COLUMNS}"),
-            )
-        };
-        let mut found = [0usize; 4];
-        for (k, key) in JOINT_KEYS.iter().enumerate() {
-            found[k] = keys[k].ok_or_else(|| missing(key.to_string()))?;
-        }
-        let mut any = false;
-        for (q, sides) in values.iter().enumerate() {
-            let present = sides.iter().filter(|c| c.is_some()).count();
-            if present > 0 && present < 3 {
-                let side = Side::ALL
-                    .into_iter()
-                    .find(|s| sides[s.index()].is_none())
-                    .expect("a side is missing");
-                return Err(missing(super::column_name(q, side)));
-            }
-            any |= present == 3;
-        }
-        if !any {
-            return Err(missing("<q>_left".to_string()));
-        }
-        Ok(JointsLayout {
-            keys: found,
-            values,
-            width: names.len(),
+/// Whether a header name is a joints-report column (`joint` or `<q>_<side>`).
+fn is_joints_column(name: &str) -> bool {
+    name == "joint"
+        || name.rsplit_once('_').is_some_and(|(q, side)| {
+            quantity_index(q).is_some() && Side::ALL.iter().any(|s| s.name() == side)
         })
-    }
 }
 
-/// Parses a joints report (SPEC section 4); columns are found by name, in any order.
+/// Parses a joints report (SPEC section 4) with trackprep's one reader of them;
+/// columns are found by name, in any order.
 pub fn parse_joints(path: &Path, text: &str) -> Result<Report, Error> {
-    let mut lines = data_lines(text);
-    let (header_line, header) = lines.next().expect("the caller found a header");
-    let layout = JointsLayout::from_header(path, header_line, &fields(header))?;
-    let mut quantities = [false; QUANTITY_COUNT];
-    for (q, has) in quantities.iter_mut().enumerate() {
-        *has = layout.values[q][0].is_some();
-    }
+    let mut reader = JointsReader::new(path, text.as_bytes())?;
     let mut joints: Vec<JointRow> = Vec::new();
-    let mut previous_line = 0;
-    for (line, text) in lines {
-        let row = fields(text);
-        let at = |col: usize, message: String| -> Error {
-            InputError::new(path, line, col as u64 + 1, message).into()
-        };
-        if row.len() != layout.width {
-            return Err(at(
-                row.len().min(layout.width),
-                format!(
-                    "{} fields, expected {} as in the header",
-                    row.len(),
-                    layout.width
-                ),
-            ));
-        }
-        let [c_joint, c_s, c_left, c_right] = layout.keys;
-        let index = row[c_joint]
-            .parse::<usize>()
-            .ok()
-            .filter(|&i| i >= 1)
-            .ok_or_else(|| {
-                at(
-                    c_joint,
-                    format!(
-                        "joint: `{}` is not a joint index: expected a whole number ≥ 1",
-                        row[c_joint]
-                    ),
-                )
-            })?;
-        let s = parse_number(row[c_s]).map_err(|m| at(c_s, format!("s: {m}")))?;
-        let kind = |col: usize| -> Result<SegmentKind, Error> {
-            SegmentKind::from_name(row[col]).ok_or_else(|| {
-                at(
-                    col,
-                    format!(
-                        "{}: `{}` is not a segment kind: expected tangent, spiral or curve",
-                        JOINT_KEYS[layout.keys.iter().position(|&c| c == col).unwrap_or(2)],
-                        row[col]
-                    ),
-                )
-            })
-        };
-        let (left_kind, right_kind) = (kind(c_left)?, kind(c_right)?);
-        let mut values = [[None; 3]; QUANTITY_COUNT];
-        for (q, sides) in layout.values.iter().enumerate() {
-            for side in Side::ALL {
-                let Some(col) = sides[side.index()] else {
-                    continue;
-                };
-                let field = row[col];
-                if field.is_empty() {
-                    continue; // an empty field is an undefined value (SPEC section 4)
-                }
-                let name = super::column_name(q, side);
-                let v = parse_number(field).map_err(|m| {
-                    at(
-                        col,
-                        format!("{name}: {m}: expected a number, or an empty field for undefined"),
-                    )
-                })?;
-                values[q][side.index()] = Some(v);
-            }
-        }
-        if let Some(prev) = joints.last() {
-            if s <= prev.s {
-                return Err(at(
-                    c_s,
-                    format!(
-                        "s = {} is not greater than s = {} on line {}: joints must be in increasing s",
-                        row[c_s],
-                        crate::output::number::format_f64(prev.s),
-                        previous_line
-                    ),
-                ));
-            }
-        }
-        joints.push(JointRow {
-            index,
-            s,
-            left_kind,
-            right_kind,
-            values,
-        });
-        previous_line = line;
+    while let Some(row) = reader.next_row()? {
+        joints.push(row);
     }
     Ok(Report {
         path: path.to_path_buf(),
         kind: SourceKind::JointsCsv,
-        header_line,
-        quantities,
+        header_line: reader.header_line(),
+        quantities: reader.quantities(),
         joints,
     })
 }
@@ -334,11 +171,14 @@ pub fn parse_joints(path: &Path, text: &str) -> Result<Report, Error> {
 mod tests {
     use super::*;
     use crate::diff::value;
+    use crate::geometry::SegmentKind;
     use crate::output::csv::{joint_header, write_joints};
 
     fn table1() -> Track {
         let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/data/table1.toml"));
-        Track::new(&read_track(path, &SettingsOverride::default()).unwrap())
+        read_track(path, &SettingsOverride::default())
+            .unwrap()
+            .track()
     }
 
     fn table1_report_text() -> String {
@@ -407,7 +247,7 @@ mod tests {
     fn a_node_file_is_refused_with_the_joints_file_to_give_instead() {
         let e = parse_csv(
             Path::new("out/table1.nodes.csv"),
-            &format!("{NODE_HEADER}\n0,0,0,0\n"),
+            &format!("{}\n0,0,0,0\n", crate::columns::node_header()),
         )
         .unwrap_err()
         .to_string();

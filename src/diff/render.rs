@@ -7,7 +7,7 @@
 use super::{
     column_name, Diff, Failure, JointDiff, JointRow, JointStatus, Reason, Side, QUANTITY_COUNT,
 };
-use crate::output::number::format_f64;
+use crate::number::format_f64;
 use crate::report::QUANTITIES;
 use serde::Serialize;
 use std::io::Write as _;
@@ -43,12 +43,7 @@ pub fn render_to(diff: &Diff, format: Format, out: &mut dyn std::io::Write) -> s
 
 /// The unit of quantity `q` (SPEC section 4), for headings and messages.
 pub fn unit(q: usize) -> &'static str {
-    match QUANTITIES[q].name {
-        "c_h" | "c_v" | "kappa" | "tau_frenet" | "tau_linear" => "1/m",
-        "phi_frenet" | "phi_linear" => "rad",
-        "n_z" | "n_z_linear" => "1",
-        _ => "m/s",
-    }
+    QUANTITIES[q].unit
 }
 
 /// Six significant digits, trailing zeros dropped; `—` for undefined.
@@ -301,21 +296,7 @@ pub fn table(diff: &Diff) -> String {
         let all: Vec<[String; 8]> = std::iter::once(HEADER.map(String::from))
             .chain(rows)
             .collect();
-        let mut widths = [0usize; 8];
-        for row in &all {
-            for (w, cell) in widths.iter_mut().zip(row) {
-                *w = (*w).max(cell.chars().count());
-            }
-        }
-        for row in &all {
-            let cells: Vec<String> = row
-                .iter()
-                .zip(widths)
-                .map(|(cell, w)| format!("{cell}{}", " ".repeat(w - cell.chars().count())))
-                .collect();
-            text.push_str(cells.join("  ").trim_end());
-            text.push('\n');
-        }
+        text.push_str(&crate::report::aligned(&all));
         text.push('\n');
     }
     text.push_str(&format!("{} ({})\n", counts(diff), settings(diff)));

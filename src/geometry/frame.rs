@@ -11,10 +11,50 @@ pub fn tangent(psi: f64, theta: f64) -> Vector3<f64> {
 
 /// Second column n of A(ψ, θ, φ) (P1-2): the Frenet normal when φ is the Frenet bank angle.
 pub fn normal(psi: f64, theta: f64, phi: f64) -> Vector3<f64> {
-    let (sp, cp) = psi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (sf, cf) = phi.sin_cos();
+    let [p, t, f] = [psi, theta, phi].map(super::quantities::Angle::new);
+    normal_of(&p, &t, &f)
+}
+
+/// [`normal`] of angles whose sines and cosines are known.
+pub fn normal_of(
+    psi: &super::quantities::Angle,
+    theta: &super::quantities::Angle,
+    phi: &super::quantities::Angle,
+) -> Vector3<f64> {
+    let (sp, cp) = (psi.sin, psi.cos);
+    let (st, ct) = (theta.sin, theta.cos);
+    let (sf, cf) = (phi.sin, phi.cos);
     Vector3::new(-sp * cf + cp * st * sf, cp * cf + sp * st * sf, -ct * sf)
+}
+
+/// [`quaternion`] of angles whose sines and cosines are known: from the
+/// rotation matrix they give, which needs no further trigonometry.
+pub fn quaternion_of(
+    psi: &super::quantities::Angle,
+    theta: &super::quantities::Angle,
+    phi: &super::quantities::Angle,
+) -> UnitQuaternion<f64> {
+    let (sp, cp) = (psi.sin, psi.cos);
+    let (st, ct) = (theta.sin, theta.cos);
+    let (sf, cf) = (phi.sin, phi.cos);
+    // Columns t, n, b of A(ψ, θ, φ) (P1-2), b = t × n.
+    let m = nalgebra::Matrix3::new(
+        cp * ct,
+        -sp * cf + cp * st * sf,
+        -sp * sf - cp * st * cf,
+        sp * ct,
+        cp * cf + sp * st * sf,
+        cp * sf - sp * st * cf,
+        st,
+        -ct * sf,
+        ct * cf,
+    );
+    let q = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
+    if q.w < 0.0 {
+        UnitQuaternion::new_unchecked(-q.into_inner())
+    } else {
+        q
+    }
 }
 
 /// A(ψ, θ, φ) = R_z(ψ)·R_y(−θ)·R_x(−φ) as a unit quaternion with w ≥ 0.
@@ -44,6 +84,25 @@ mod tests {
             assert!((m.column(1) - n).norm() < 1e-15);
             assert!((m.column(2) - t.cross(&n)).norm() < 1e-15);
             assert!(quaternion(psi, theta, phi).w >= 0.0);
+        }
+    }
+
+    #[test]
+    fn the_quaternion_from_sines_and_cosines_is_the_same_rotation() {
+        use crate::geometry::quantities::Angle;
+        for &(psi, theta, phi) in &[
+            (0.3, 0.05, -0.4),
+            (-2.9, -0.1, 1.2),
+            (4.0, 0.0, 0.0),
+            (3.1, 0.0, 0.0),
+        ] {
+            let a = quaternion(psi, theta, phi);
+            let b = quaternion_of(&Angle::new(psi), &Angle::new(theta), &Angle::new(phi));
+            assert!(
+                (a.into_inner() - b.into_inner()).norm() < 1e-15,
+                "{a} vs {b}"
+            );
+            assert!(b.w >= 0.0);
         }
     }
 

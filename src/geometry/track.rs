@@ -1,82 +1,187 @@
-//! The whole track: segments chained so that heading and position are continuous at every joint.
+//! The whole track: the alignment's three layouts split at the union of
+//! their breakpoints into segments, chained so that heading, arc length and
+//! position are continuous at every joint (SPEC sections 2 and 6).
 
-use super::segment::{Limit, Segment, State};
-use crate::input::{BankFormula, Settings, TablePoint, TrackInput};
+use super::alignment::{Alignment, Element, TrackSettings};
+use super::laws::{Cant, Horizontal, Vertical};
+use super::segment::{Changed, Limit, Segment, State};
 use nalgebra::Vector3;
 
-/// The track centerline built from a validated segment table.
+/// The track centerline of a valid [`Alignment`]: at least one segment, so
+/// at least two points, by construction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Track {
-    /// Segments in order; segment k runs from point k to point k + 1.
-    pub segments: Vec<Segment>,
-    /// The settings the track was built with.
-    pub settings: Settings,
+    segments: Vec<Segment>,
+    settings: TrackSettings,
 }
 
-/// Track bank angle φ_t of a super-elevation e over cant base B (SPEC section 1).
-pub fn bank_angle(superelevation: f64, settings: &Settings) -> f64 {
-    let ratio = superelevation / settings.cant_base;
-    match settings.bank_formula {
-        BankFormula::Asin => ratio.asin(),
-        BankFormula::Atan => ratio.atan(),
-    }
+/// Breakpoints closer than this (relative to the station magnitude) are one breakpoint.
+const SAME_STATION: f64 = 1e-9;
+
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SAME_STATION * (1.0 + a.abs().max(b.abs()))
+}
+
+/// Index of the element of `list` that covers [a, b] (the one containing its middle).
+fn covering<L>(list: &[Element<L>], a: f64, b: f64) -> usize {
+    let mid = (a + b) / 2.0;
+    list.partition_point(|e| e.end <= mid).min(list.len() - 1)
+}
+
+/// Whether an element of `list` starts at `station`.
+fn starts_at<L>(list: &[Element<L>], station: f64) -> bool {
+    let i = list.partition_point(|e| e.start < station - SAME_STATION * (1.0 + station.abs()));
+    i < list.len() && same(list[i].start, station)
 }
 
 impl Track {
-    /// Builds the track of a validated input.
-    pub fn new(input: &TrackInput) -> Track {
-        Track::from_points(&input.points, input.settings)
-    }
-
-    /// Builds the track of points already checked by [`crate::input::validate::check_points`].
-    pub fn from_points(points: &[TablePoint], settings: Settings) -> Track {
-        let mut segments = Vec::with_capacity(points.len().saturating_sub(1));
+    /// Builds the track of `alignment`: one segment between each two
+    /// consecutive breakpoints of its horizontal, vertical and cant layouts.
+    pub fn new(alignment: &Alignment) -> Track {
+        let settings = *alignment.settings();
+        let (h, v, c) = (
+            alignment.horizontal(),
+            alignment.vertical(),
+            alignment.cant(),
+        );
+        // The horizontal layout's stations win where layouts differ by rounding only.
+        let mut points: Vec<f64> = h.iter().map(|e| e.start).collect();
+        points.push(h[h.len() - 1].end);
+        for extra in v.iter().map(|e| e.start).chain(c.iter().map(|e| e.start)) {
+            let i = points.partition_point(|&p| p < extra);
+            let near = (i > 0 && same(points[i - 1], extra))
+                || (i < points.len() && same(points[i], extra));
+            if !near {
+                points.insert(i, extra);
+            }
+        }
+        let cants: Vec<Cant> = c
+            .iter()
+            .map(|e| {
+                Cant::new(
+                    e,
+                    settings.bank_interpolation,
+                    settings.bank_formula,
+                    settings.cant_base,
+                )
+            })
+            .collect();
+        // e/B at a station, as (right-hand, left-hand) limits, for the Viennese bend.
+        let cant_ratio = |station: f64| {
+            let ratio = |i: usize| cants[i].cant(station) / settings.cant_base;
+            let right = c.partition_point(|e| e.end <= station).min(c.len() - 1);
+            let left = c.partition_point(|e| e.end < station).min(c.len() - 1);
+            (ratio(right), ratio(left))
+        };
+        let horizontals: Vec<Horizontal> =
+            h.iter().map(|e| Horizontal::new(e, cant_ratio)).collect();
+        let verticals: Vec<Vertical> = v
+            .iter()
+            .map(|e| Vertical::new(e, settings.stationing))
+            .collect();
+        let mut segments: Vec<Segment> = Vec::with_capacity(points.len() - 1);
         let mut psi = settings.heading;
         let mut position = Vector3::from(settings.origin);
+        let mut s = points[0];
         for (index, pair) in points.windows(2).enumerate() {
-            let (p0, p1) = (&pair[0], &pair[1]);
+            let (a, b) = (pair[0], pair[1]);
+            let changed = Changed {
+                horizontal: index > 0 && starts_at(h, a),
+                vertical: index > 0 && starts_at(v, a),
+                cant: index > 0 && starts_at(c, a),
+            };
             let segment = Segment::new(
                 index,
-                [p0.s, p1.s],
-                [p0.curvature, p1.curvature],
-                [p0.theta, p1.theta],
-                [
-                    bank_angle(p0.superelevation, &settings),
-                    bank_angle(p1.superelevation, &settings),
-                ],
+                [a, b],
+                horizontals[covering(h, a, b)],
+                verticals[covering(v, a, b)],
+                cants[covering(c, a, b)],
+                settings.stationing,
+                s,
                 psi,
                 position,
+                changed,
             );
+            // Segment ends come from one integration over the whole segment, so
+            // they do not depend on the spacing of any mesh.
             psi = segment.psi_at(segment.length());
             position = segment.position_at(segment.length());
+            s = segment.s_end;
             segments.push(segment);
         }
         Track { segments, settings }
     }
 
-    /// Total length [m].
+    /// The segments in order (at least one).
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// The settings the track was built with.
+    pub fn settings(&self) -> &TrackSettings {
+        &self.settings
+    }
+
+    /// Total arc length [m].
     pub fn length(&self) -> f64 {
-        self.segments.last().map_or(0.0, |s| s.s_end)
-            - self.segments.first().map_or(0.0, |s| s.s_start)
+        self.segments[self.segments.len() - 1].s_end - self.segments[0].s_start
+    }
+
+    /// First and last station [m].
+    pub fn stations(&self) -> (f64, f64) {
+        (
+            self.segments[0].station_start,
+            self.segments[self.segments.len() - 1].station_end,
+        )
     }
 
     /// Position at the end of the track [m].
     pub fn end_position(&self) -> Vector3<f64> {
-        self.segments
-            .last()
-            .map_or(Vector3::from(self.settings.origin), |s| {
-                s.position_at(s.length())
-            })
+        let last = &self.segments[self.segments.len() - 1];
+        last.position_at(last.length())
     }
 
-    /// The left- and right-hand limits at joint `k` (1 ≤ k < number of points − 1).
-    pub fn joint_limits(&self, k: usize) -> (State, State) {
+    /// The segment that `station` lies in: at a joint the one starting
+    /// there, before the first station the first, after the last the last.
+    pub fn segment_at(&self, station: f64) -> &Segment {
+        let i = self
+            .segments
+            .partition_point(|seg| seg.station_end <= station)
+            .min(self.segments.len() - 1);
+        &self.segments[i]
+    }
+
+    /// The quantities at `station` (clamped to the track), right-hand limits
+    /// at a joint, left-hand ones at the last station.
+    pub fn state_at(&self, station: f64) -> State {
+        let seg = self.segment_at(station);
+        let t = (station - seg.station_start).clamp(0.0, seg.length());
+        let limit = if t >= seg.length() {
+            Limit::Left
+        } else {
+            Limit::Right
+        };
+        seg.state(t, limit, self.settings.gravity)
+    }
+
+    /// Position at `station` (clamped to the track).
+    pub fn position_at(&self, station: f64) -> Vector3<f64> {
+        let seg = self.segment_at(station);
+        seg.position_at((station - seg.station_start).clamp(0.0, seg.length()))
+    }
+
+    /// The left- and right-hand limits at joint `k`, the start of segment k
+    /// (1 ≤ k < number of segments); `None` for any other k.
+    pub fn joint_limits(&self, k: usize) -> Option<(State, State)> {
+        if k == 0 || k >= self.segments.len() {
+            return None;
+        }
         let left = &self.segments[k - 1];
         let right = &self.segments[k];
         let g = self.settings.gravity;
-        (
+        Some((
             left.state(left.length(), Limit::Left, g),
             right.state(0.0, Limit::Right, g),
-        )
+        ))
     }
 }

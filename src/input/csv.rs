@@ -1,18 +1,22 @@
 //! Reading a segment table from CSV text.
 //!
-//! Header names select the quantities (SPEC section 1): `s`, one of
-//! `curvature` / `degree` / `radius`, `superelevation`, and optionally one of
-//! `theta` / `grade`, in any order. Lines starting with `#` are comments;
-//! whitespace around fields is ignored.
+//! Header names select the quantities (SPEC sections 1 and 6): `s`, one of
+//! `curvature` / `degree` / `radius`, `superelevation`, and optionally one
+//! of `theta` / `grade`, `transition`, `cant_transition`, `h`, `vertical`
+//! and `c_v`, in any order and without regard to case. Lines starting with
+//! `#` are comments; blank lines are ignored; whitespace around fields is
+//! ignored. An empty curvature, super-elevation or θ field means that
+//! quantity has no breakpoint on the row.
 
-use super::{Location, TablePoint, Units};
-use crate::error::{Error, InputError};
+use super::{Field, TablePoint, TableRow, Transition, Units, VerticalKind};
+use crate::error::{excerpt, Error, InputError};
+use crate::geometry::shape::Shape;
 use std::path::Path;
 
 /// A column quantity of a segment table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
-    /// Arc length.
+    /// Station (arc length, or horizontal distance).
     S,
     /// Horizontal curvature.
     Curvature,
@@ -26,16 +30,27 @@ pub enum Quantity {
     Theta,
     /// Grade, θ = atan(grade).
     Grade,
+    /// Law of the horizontal element starting at the row.
+    Transition,
+    /// Law of the cant element starting at the row.
+    CantTransition,
+    /// Centre-of-gravity height of a Viennese bend.
+    H,
+    /// Law of the vertical element starting at the row.
+    Vertical,
+    /// Vertical curvature at the start of a vertical clothoid.
+    CV,
 }
 
 /// The column names a table may use, in the order they are listed in messages.
 pub const COLUMN_NAMES: &str =
-    "s, curvature (or degree, or radius), superelevation, and optionally theta (or grade)";
+    "s, curvature (or degree, or radius), superelevation, and optionally theta (or grade), \
+     transition, cant_transition, h, vertical and c_v";
 
 impl Quantity {
-    /// The quantity a column name stands for.
+    /// The quantity a column name stands for (case-insensitive).
     pub fn from_name(name: &str) -> Option<Quantity> {
-        Some(match name {
+        Some(match name.trim().to_ascii_lowercase().as_str() {
             "s" => Quantity::S,
             "curvature" => Quantity::Curvature,
             "degree" => Quantity::Degree,
@@ -43,6 +58,11 @@ impl Quantity {
             "superelevation" => Quantity::Superelevation,
             "theta" => Quantity::Theta,
             "grade" => Quantity::Grade,
+            "transition" => Quantity::Transition,
+            "cant_transition" => Quantity::CantTransition,
+            "h" => Quantity::H,
+            "vertical" => Quantity::Vertical,
+            "c_v" => Quantity::CV,
             _ => return None,
         })
     }
@@ -57,14 +77,42 @@ impl Quantity {
             Quantity::Superelevation => "superelevation",
             Quantity::Theta => "theta",
             Quantity::Grade => "grade",
+            Quantity::Transition => "transition",
+            Quantity::CantTransition => "cant_transition",
+            Quantity::H => "h",
+            Quantity::Vertical => "vertical",
+            Quantity::CV => "c_v",
         }
+    }
+
+    /// The row field the quantity fills.
+    pub fn field(self) -> Field {
+        match self {
+            Quantity::S => Field::S,
+            Quantity::Curvature | Quantity::Degree | Quantity::Radius => Field::Curvature,
+            Quantity::Superelevation => Field::Superelevation,
+            Quantity::Theta | Quantity::Grade => Field::Theta,
+            Quantity::Transition => Field::Transition,
+            Quantity::CantTransition => Field::CantTransition,
+            Quantity::H => Field::H,
+            Quantity::Vertical => Field::Vertical,
+            Quantity::CV => Field::CV,
+        }
+    }
+
+    /// Whether the column holds names rather than numbers.
+    pub fn is_name(self) -> bool {
+        matches!(
+            self,
+            Quantity::Transition | Quantity::CantTransition | Quantity::Vertical
+        )
     }
 
     /// The SI value of `value` given in the declared `units`; `Err` says what is expected.
     pub fn to_si(self, value: f64, units: &Units) -> Result<f64, String> {
         match self {
-            Quantity::S => Ok(units.station.to_metres(value)),
-            Quantity::Curvature => Ok(units.curvature(value)),
+            Quantity::S | Quantity::H => Ok(units.station.to_metres(value)),
+            Quantity::Curvature | Quantity::CV => Ok(units.curvature(value)),
             Quantity::Degree => units.curvature_from_degree(value),
             Quantity::Radius => Ok(units.curvature_from_radius(value)),
             Quantity::Superelevation => Ok(units.superelevation.to_metres(value)),
@@ -75,7 +123,7 @@ impl Quantity {
                 } else {
                     Err(format!(
                         "theta = {} is not a vertical-development angle: expected |θ| < π/2",
-                        crate::output::number::format_f64(value)
+                        crate::number::format_f64(value)
                     ))
                 }
             }
@@ -87,9 +135,12 @@ impl Quantity {
                 } else {
                     Err(format!(
                         "grade = {} gives θ = ±π/2 (a vertical track): expected a finite slope",
-                        crate::output::number::format_f64(value)
+                        crate::number::format_f64(value)
                     ))
                 }
+            }
+            Quantity::Transition | Quantity::CantTransition | Quantity::Vertical => {
+                Err(format!("{}: expected a name, not a number", self.name()))
             }
         }
     }
@@ -105,20 +156,62 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(format!(
             "`{}` is not finite: expected a finite number",
-            crate::error::excerpt(t)
+            excerpt(t)
         )),
-        Err(_) => Err(format!("`{}` is not a number", crate::error::excerpt(t))),
+        Err(_) => Err(format!("`{}` is not a number", excerpt(t))),
+    }
+}
+
+/// The shape names a `transition` column accepts, for messages.
+const TRANSITIONS: &str = "linear (clothoid), bloss, cosine, sine, helmert, viennese or cubic";
+/// The shape names a `cant_transition` column accepts.
+const CANT_TRANSITIONS: &str = "linear, bloss, cosine, sine, helmert or viennese";
+/// The names a `vertical` column accepts.
+const VERTICALS: &str = "arc, parabola or clothoid";
+
+/// Parses the named value of a `transition`, `cant_transition` or `vertical` field into `row`.
+pub fn set_name(row: &mut TableRow, q: Quantity, text: &str) -> Result<(), String> {
+    let t = text.trim();
+    if t.is_empty() {
+        return Ok(());
+    }
+    let unknown =
+        |expected: &str| format!("{}: `{}` is not one of {expected}", q.name(), excerpt(t));
+    match q {
+        Quantity::Transition => {
+            row.transition = Some(Transition::from_name(t).ok_or_else(|| unknown(TRANSITIONS))?)
+        }
+        Quantity::CantTransition => {
+            row.cant_transition =
+                Some(Shape::from_name(t).ok_or_else(|| unknown(CANT_TRANSITIONS))?)
+        }
+        Quantity::Vertical => {
+            row.vertical = Some(VerticalKind::from_name(t).ok_or_else(|| unknown(VERTICALS))?)
+        }
+        _ => return Err(format!("{}: expected a number", q.name())),
+    }
+    Ok(())
+}
+
+/// Stores the SI value of a numeric quantity in its field of `row`.
+pub fn set_number(row: &mut TableRow, q: Quantity, value: f64) {
+    match q.field() {
+        Field::S => row.s = value,
+        Field::Curvature => row.curvature = Some(value),
+        Field::Superelevation => row.superelevation = Some(value),
+        Field::Theta => row.theta = Some(value),
+        Field::H => row.h = Some(value),
+        Field::CV => row.c_v = Some(value),
+        Field::Transition | Field::CantTransition | Field::Vertical => {}
     }
 }
 
 /// Which column holds each quantity, checked against the rules: every
 /// required quantity once, no alternative twice, no unknown name.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Layout {
-    s: usize,
-    curvature: (Quantity, usize),
-    superelevation: usize,
-    vertical: Option<(Quantity, usize)>,
+    /// The quantity of each column, in file order.
+    columns: Vec<Quantity>,
 }
 
 impl Layout {
@@ -128,13 +221,8 @@ impl Layout {
         line: u64,
         names: impl IntoIterator<Item = &'a str>,
     ) -> Result<Layout, InputError> {
-        let mut s = None;
-        let mut curvature: Option<(Quantity, usize)> = None;
-        let mut superelevation = None;
-        let mut vertical: Option<(Quantity, usize)> = None;
-        let mut count = 0;
+        let mut columns: Vec<Quantity> = Vec::new();
         for (i, raw) in names.into_iter().enumerate() {
-            count += 1;
             let name = raw.trim();
             let col = i as u64 + 1;
             let q = Quantity::from_name(name).ok_or_else(|| {
@@ -142,11 +230,14 @@ impl Layout {
                     file,
                     line,
                     col,
-                    format!("unknown column `{name}`: expected {COLUMN_NAMES}"),
+                    format!(
+                        "unknown column `{}`: expected {COLUMN_NAMES}",
+                        excerpt(name)
+                    ),
                 )
             })?;
-            let duplicate = |other: Quantity| {
-                InputError::new(
+            if let Some(other) = columns.iter().find(|c| c.field() == q.field()) {
+                return Err(InputError::new(
                     file,
                     line,
                     col,
@@ -154,28 +245,11 @@ impl Layout {
                         "column `{name}` repeats the quantity of column `{}`: give it once",
                         other.name()
                     ),
-                )
-            };
-            match q {
-                Quantity::S => match s {
-                    None => s = Some(i),
-                    Some(_) => return Err(duplicate(Quantity::S)),
-                },
-                Quantity::Superelevation => match superelevation {
-                    None => superelevation = Some(i),
-                    Some(_) => return Err(duplicate(Quantity::Superelevation)),
-                },
-                Quantity::Curvature | Quantity::Degree | Quantity::Radius => match curvature {
-                    None => curvature = Some((q, i)),
-                    Some((other, _)) => return Err(duplicate(other)),
-                },
-                Quantity::Theta | Quantity::Grade => match vertical {
-                    None => vertical = Some((q, i)),
-                    Some((other, _)) => return Err(duplicate(other)),
-                },
+                ));
             }
+            columns.push(q);
         }
-        if count == 0 {
+        if columns.is_empty() {
             return Err(InputError::new(
                 file,
                 line,
@@ -183,30 +257,56 @@ impl Layout {
                 format!("empty header: expected the columns {COLUMN_NAMES}"),
             ));
         }
-        let missing = |what: &str| {
-            InputError::new(
-                file,
-                line,
-                count as u64 + 1,
-                format!("missing column `{what}`: expected the columns {COLUMN_NAMES}"),
-            )
-        };
-        Ok(Layout {
-            s: s.ok_or_else(|| missing("s"))?,
-            curvature: curvature.ok_or_else(|| missing("curvature"))?,
-            superelevation: superelevation.ok_or_else(|| missing("superelevation"))?,
-            vertical,
-        })
+        for (field, what) in [
+            (Field::S, "s"),
+            (Field::Curvature, "curvature"),
+            (Field::Superelevation, "superelevation"),
+        ] {
+            if !columns.iter().any(|c| c.field() == field) {
+                return Err(InputError::new(
+                    file,
+                    line,
+                    columns.len() as u64 + 1,
+                    format!("missing column `{what}`: expected the columns {COLUMN_NAMES}"),
+                ));
+            }
+        }
+        Ok(Layout { columns })
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> usize {
+        self.columns.len()
     }
 }
 
-/// Parses CSV `text` (read from `file`) with the declared `units` into table points, in file order.
-///
-/// Only the format is checked here; the table rules (order, cant base, count)
-/// are [`super::validate::check_points`].
-pub fn parse_table(file: &Path, text: &str, units: &Units) -> Result<Vec<TablePoint>, Error> {
+/// The first data line's separator: `,`, or `;` / tab where the header uses
+/// them and no comma (what spreadsheets write in much of Europe).
+pub fn delimiter_of(header: &str) -> u8 {
+    if header.contains(',') {
+        b','
+    } else if header.contains(';') {
+        b';'
+    } else if header.contains('\t') {
+        b'\t'
+    } else {
+        b','
+    }
+}
+
+/// Parses CSV `text` (read from `file`) with the declared `units` into table
+/// rows, in file order. Only the format is checked here; the table rules
+/// are [`super::validate::check_rows`].
+pub fn parse_rows(file: &Path, text: &str, units: &Units) -> Result<Vec<TableRow>, Error> {
+    let header_text = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .unwrap_or("");
+    let delimiter = delimiter_of(header_text);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
+        .delimiter(delimiter)
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .flexible(true)
@@ -230,9 +330,13 @@ pub fn parse_table(file: &Path, text: &str, units: &Units) -> Result<Vec<TablePo
     };
     let mut lines = LineCounter::new(text);
     let header_line = lines.line_of(&header);
-    let layout = Layout::from_header(file, header_line, header.iter())?;
-    let width = header.len();
-    let mut points = Vec::new();
+    let names: Vec<&str> = header
+        .iter()
+        .map(|n| n.trim_start_matches('\u{feff}'))
+        .collect();
+    let layout = Layout::from_header(file, header_line, names.iter().copied())?;
+    let width = layout.width();
+    let mut rows = Vec::new();
     for record in records {
         let record = record.map_err(csv_error)?;
         // A line of spaces is a blank line, and blank lines are ignored.
@@ -249,31 +353,59 @@ pub fn parse_table(file: &Path, text: &str, units: &Units) -> Result<Vec<TablePo
             )
             .into());
         }
-        let field = |q: Quantity, index: usize| -> Result<f64, Error> {
+        let mut row = TableRow::default();
+        row.origin.line = line;
+        for (index, &q) in layout.columns.iter().enumerate() {
             let col = index as u64 + 1;
-            let value = parse_number(&record[index])
-                .map_err(|m| InputError::new(file, line, col, format!("{}: {m}", q.name())))?;
-            q.to_si(value, units)
-                .map_err(|m| InputError::new(file, line, col, m).into())
-        };
-        let theta = match layout.vertical {
-            Some((q, i)) => field(q, i)?,
-            None => 0.0,
-        };
-        points.push(TablePoint {
-            s: field(Quantity::S, layout.s)?,
-            curvature: field(layout.curvature.0, layout.curvature.1)?,
-            superelevation: field(Quantity::Superelevation, layout.superelevation)?,
-            theta,
-            origin: Location {
-                line,
-                s_column: layout.s as u64 + 1,
-                curvature_column: layout.curvature.1 as u64 + 1,
-                superelevation_column: layout.superelevation as u64 + 1,
-            },
-        });
+            row.origin.set(q.field(), col);
+            let field = &record[index];
+            let at = |m: String| Error::from(InputError::new(file, line, col, m));
+            if q.is_name() {
+                set_name(&mut row, q, field).map_err(at)?;
+                continue;
+            }
+            // Only the station is required on every row; other empty numbers
+            // mean "no breakpoint of this quantity here".
+            if field.trim().is_empty() && q != Quantity::S {
+                continue;
+            }
+            let value = parse_number(field).map_err(|m| {
+                let hint = if delimiter == b';' && field.contains(',') {
+                    " (a decimal comma: write decimal points, e.g. 0.15)"
+                } else {
+                    ""
+                };
+                at(format!("{}: {m}{hint}", q.name()))
+            })?;
+            set_number(&mut row, q, q.to_si(value, units).map_err(at)?);
+        }
+        rows.push(row);
     }
-    Ok(points)
+    Ok(rows)
+}
+
+/// Parses CSV `text` into fully given points (every row giving curvature and
+/// super-elevation, the default shapes): a survey in the si layout.
+pub fn parse_table(file: &Path, text: &str, units: &Units) -> Result<Vec<TablePoint>, Error> {
+    parse_rows(file, text, units)?
+        .iter()
+        .map(|row| {
+            row.point().ok_or_else(|| {
+                let field = if row.curvature.is_none() {
+                    Field::Curvature
+                } else {
+                    Field::Superelevation
+                };
+                InputError::new(
+                    file,
+                    row.origin.line,
+                    row.origin.column(field).max(1),
+                    "a sampled or fitted table needs curvature and superelevation on every row, and no shapes",
+                )
+                .into()
+            })
+        })
+        .collect()
 }
 
 /// Line numbers of records.
@@ -327,12 +459,66 @@ impl<'a> LineCounter<'a> {
     }
 }
 
+/// A segment table as CSV text, SI columns: `s,curvature,superelevation,theta`
+/// and, where any row uses them, `transition`, `cant_transition`, `h`,
+/// `vertical`, `c_v`; an empty field where a row has no breakpoint of a
+/// quantity. `build` reads it back to the same rows.
+pub fn table_text(rows: &[TableRow]) -> String {
+    use crate::number::format_f64;
+    let any = |f: fn(&TableRow) -> bool| rows.iter().any(f);
+    let extra: Vec<Quantity> = [
+        (Quantity::Transition, any(|r| r.transition.is_some())),
+        (
+            Quantity::CantTransition,
+            any(|r| r.cant_transition.is_some()),
+        ),
+        (Quantity::H, any(|r| r.h.is_some())),
+        (Quantity::Vertical, any(|r| r.vertical.is_some())),
+        (Quantity::CV, any(|r| r.c_v.is_some())),
+    ]
+    .into_iter()
+    .filter_map(|(q, used)| used.then_some(q))
+    .collect();
+    let mut text = String::from("s,curvature,superelevation,theta");
+    for q in &extra {
+        text.push(',');
+        text.push_str(q.name());
+    }
+    text.push('\n');
+    let number = |x: Option<f64>| x.map_or(String::new(), format_f64);
+    for r in rows {
+        text.push_str(&format_f64(r.s));
+        for v in [r.curvature, r.superelevation, r.theta] {
+            text.push(',');
+            text.push_str(&number(v));
+        }
+        for q in &extra {
+            text.push(',');
+            let field = match q {
+                Quantity::Transition => r.transition.map(|t| t.name().to_string()),
+                Quantity::CantTransition => r.cant_transition.map(|s| s.name().to_string()),
+                Quantity::H => r.h.map(format_f64),
+                Quantity::Vertical => r.vertical.map(|v| v.name().to_string()),
+                Quantity::CV => r.c_v.map(format_f64),
+                _ => None,
+            };
+            text.push_str(&field.unwrap_or_default());
+        }
+        text.push('\n');
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn parse(text: &str) -> Result<Vec<TablePoint>, String> {
         parse_table(Path::new("t.csv"), text, &Units::default()).map_err(|e| e.to_string())
+    }
+
+    fn rows(text: &str) -> Result<Vec<TableRow>, String> {
+        parse_rows(Path::new("t.csv"), text, &Units::default()).map_err(|e| e.to_string())
     }
 
     #[test]
@@ -351,6 +537,72 @@ mod tests {
     fn grade_column_gives_theta() {
         let p = parse("s,curvature,superelevation,grade\n0,0,0,0.01\n").unwrap();
         assert_eq!(p[0].theta, 0.01f64.atan());
+    }
+
+    #[test]
+    fn shapes_empty_fields_and_case_are_read() {
+        let r = rows(
+            "S,Curvature,Superelevation,Theta,Transition,Cant_Transition,h\n\
+             0,0,0,0,bloss,cosine,\n50,,0.05,,,,\n100,0.004,0.1,0.01,Viennese,viennese,1.8\n150,0.004,0.1,0.01,,,\n",
+        )
+        .unwrap();
+        assert_eq!(r[0].transition, Some(Transition::Shape(Shape::Bloss)));
+        assert_eq!(r[0].cant_transition, Some(Shape::Cosine));
+        assert_eq!(
+            (r[1].curvature, r[1].superelevation, r[1].theta),
+            (None, Some(0.05), None)
+        );
+        assert_eq!(r[2].transition, Some(Transition::Shape(Shape::Viennese)));
+        assert_eq!(r[2].h, Some(1.8));
+        let e = rows("s,curvature,superelevation,transition\n0,0,0,spline\n").unwrap_err();
+        assert!(
+            e.starts_with("t.csv:2:4: transition: `spline` is not one of"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn semicolons_and_tabs_separate_fields_where_the_header_uses_them() {
+        let r = rows("s;curvature;superelevation\n0;0;0\n10;0.001;0.02\n").unwrap();
+        assert_eq!(r[1].curvature, Some(0.001));
+        let r = rows("s\tcurvature\tsuperelevation\n0\t0\t0\n").unwrap();
+        assert_eq!(r.len(), 1);
+        let e = rows("s;curvature;superelevation\n0;0;0\n10;0,001;0\n").unwrap_err();
+        assert!(
+            e.contains("t.csv:3:2:") && e.contains("decimal comma"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_table_writer_reads_back() {
+        let r = rows(
+            "s,curvature,superelevation,theta,transition,vertical,c_v\n0,0,0,0,cubic,clothoid,0\n100,0.004,,0.01,,,\n200,0.004,0.1,0.01,,,\n",
+        )
+        .unwrap();
+        let again = rows(&table_text(&r)).unwrap();
+        for (a, b) in r.iter().zip(&again) {
+            assert_eq!(
+                (
+                    a.s,
+                    a.curvature,
+                    a.superelevation,
+                    a.theta,
+                    a.transition,
+                    a.vertical,
+                    a.c_v
+                ),
+                (
+                    b.s,
+                    b.curvature,
+                    b.superelevation,
+                    b.theta,
+                    b.transition,
+                    b.vertical,
+                    b.c_v
+                )
+            );
+        }
     }
 
     #[test]
@@ -382,5 +634,7 @@ mod tests {
         assert!(e.starts_with("t.csv:1:1: empty file"), "{e}");
         let e = parse("s,curvature,superelevation\n0,0,0\n  \n\t\n1,0,x\n").unwrap_err();
         assert!(e.starts_with("t.csv:5:3:"), "{e}");
+        let e = rows("s,curvature,superelevation\n,0,0\n").unwrap_err();
+        assert!(e.starts_with("t.csv:2:1: s: empty field"), "{e}");
     }
 }

@@ -2,25 +2,31 @@
 //!
 //! A table is read from CSV ([`csv`]) or TOML ([`toml`]); values in declared
 //! US customary units are converted to SI ([`units`]) before the rules of
-//! SPEC section 1 are checked ([`validate`]). Every problem is an
-//! [`InputError`] naming file, line and column.
+//! SPEC sections 1 and 6 are checked ([`validate`]) and the rows become the
+//! geometry's alignment ([`table`]). Every problem is an [`InputError`]
+//! naming file, line and column.
 
 pub mod csv;
 pub mod file;
+pub mod table;
 pub mod toml;
 pub mod units;
 pub mod validate;
 
 use crate::error::{Error, InputError};
+use crate::geometry::alignment::{Alignment, TrackSettings};
+use crate::geometry::shape::Shape;
 use std::path::{Path, PathBuf};
 
+pub use crate::geometry::alignment::{BankFormula, BankInterpolation, Stationing};
 pub use file::read_text;
 pub use units::Units;
 
-/// One row of the segment table, in SI units.
+/// A row of a segment table with every quantity given and the default shapes:
+/// what a survey sample or a fitted table is. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TablePoint {
-    /// Arc length s [m].
+    /// Station s [m].
     pub s: f64,
     /// Horizontal curvature C_H [1/m], > 0 turning left.
     pub curvature: f64,
@@ -32,7 +38,7 @@ pub struct TablePoint {
     pub origin: Location,
 }
 
-/// A row's place in its file: line, and the column of each quantity.
+/// A point's place in its file: line, and the column of each quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Location {
     /// 1-based line.
@@ -45,18 +51,198 @@ pub struct Location {
     pub superelevation_column: u64,
 }
 
-/// How the track bank angle φ_t follows from the super-elevation e and the cant base B.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum BankFormula {
-    /// φ_t = asin(e/B): B is the distance between the rail contact points (SPEC default).
-    #[default]
-    Asin,
-    /// φ_t = atan(e/B): B is the horizontal projection of that distance.
-    Atan,
+/// The law a row's `transition` names for the horizontal element starting there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transition {
+    /// A curvature law f(ξ) (SPEC section 6).
+    Shape(Shape),
+    /// The cubic parabola y = x³/(6RL) (IFC CUBIC).
+    Cubic,
 }
 
-/// Settings of a build (SPEC section 1), SI units.
+impl Transition {
+    /// The transition a table names (case-insensitive), or `None`.
+    pub fn from_name(name: &str) -> Option<Transition> {
+        if name.trim().eq_ignore_ascii_case("cubic") {
+            Some(Transition::Cubic)
+        } else {
+            Shape::from_name(name).map(Transition::Shape)
+        }
+    }
+
+    /// The name tables use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Transition::Shape(s) => s.name(),
+            Transition::Cubic => "cubic",
+        }
+    }
+}
+
+/// The vertical law a row's `vertical` names for the vertical element starting there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VerticalKind {
+    /// θ linear in the arc length: a circular arc, or a constant gradient.
+    #[default]
+    Arc,
+    /// tan θ linear in the horizontal distance.
+    Parabola,
+    /// C_V linear along the element, from the row's `c_v`.
+    Clothoid,
+}
+
+impl VerticalKind {
+    /// The kind a table names (case-insensitive), or `None`.
+    pub fn from_name(name: &str) -> Option<VerticalKind> {
+        Some(match name.trim().to_ascii_lowercase().as_str() {
+            "" | "arc" | "circular" | "gradient" => VerticalKind::Arc,
+            "parabola" | "parabolic" => VerticalKind::Parabola,
+            "clothoid" => VerticalKind::Clothoid,
+            _ => return None,
+        })
+    }
+
+    /// The name tables use.
+    pub fn name(self) -> &'static str {
+        match self {
+            VerticalKind::Arc => "arc",
+            VerticalKind::Parabola => "parabola",
+            VerticalKind::Clothoid => "clothoid",
+        }
+    }
+}
+
+/// A field of a table row, for locating messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// The station.
+    S,
+    /// The curvature (or degree, or radius).
+    Curvature,
+    /// The super-elevation.
+    Superelevation,
+    /// θ (or grade).
+    Theta,
+    /// The horizontal transition shape.
+    Transition,
+    /// The cant transition shape.
+    CantTransition,
+    /// The Viennese bend's centre-of-gravity height.
+    H,
+    /// The vertical law.
+    Vertical,
+    /// The vertical clothoid's curvature.
+    CV,
+}
+
+/// Number of [`Field`]s.
+const FIELDS: usize = 9;
+
+/// A row's place in its file: its line and the column of each field (0 where absent).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RowLocation {
+    /// 1-based line.
+    pub line: u64,
+    /// 1-based column of each [`Field`], in declaration order; 0 where the file has no such field.
+    pub columns: [u64; FIELDS],
+}
+
+impl RowLocation {
+    /// The column of `field`.
+    pub fn column(&self, field: Field) -> u64 {
+        self.columns[field as usize]
+    }
+
+    /// Sets the column of `field`.
+    pub fn set(&mut self, field: Field, column: u64) {
+        self.columns[field as usize] = column;
+    }
+}
+
+impl From<Location> for RowLocation {
+    fn from(l: Location) -> Self {
+        let mut r = RowLocation {
+            line: l.line,
+            ..RowLocation::default()
+        };
+        r.set(Field::S, l.s_column);
+        r.set(Field::Curvature, l.curvature_column);
+        r.set(Field::Superelevation, l.superelevation_column);
+        r
+    }
+}
+
+/// One row of a segment table as read (SPEC sections 1 and 6), SI units: a
+/// station and whichever quantities have a breakpoint there. An empty field
+/// means the quantity continues through the row along its element.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TableRow {
+    /// Station s [m] (the horizontal distance u with horizontal stationing).
+    pub s: f64,
+    /// Horizontal curvature C_H [1/m] at a horizontal breakpoint.
+    pub curvature: Option<f64>,
+    /// Cant e [m] at a cant breakpoint.
+    pub superelevation: Option<f64>,
+    /// θ [rad] at a vertical breakpoint.
+    pub theta: Option<f64>,
+    /// Law of the horizontal element starting here (default: the clothoid).
+    pub transition: Option<Transition>,
+    /// Law of the cant element starting here (default: linear).
+    pub cant_transition: Option<Shape>,
+    /// Centre-of-gravity height h [m] of a Viennese bend starting here.
+    pub h: Option<f64>,
+    /// Law of the vertical element starting here (default: a circular arc).
+    pub vertical: Option<VerticalKind>,
+    /// C_V [1/m] at the start of a vertical clothoid starting here.
+    pub c_v: Option<f64>,
+    /// Where the row is in its file.
+    pub origin: RowLocation,
+}
+
+impl From<TablePoint> for TableRow {
+    fn from(p: TablePoint) -> Self {
+        let mut origin = RowLocation::from(p.origin);
+        if origin.column(Field::Theta) == 0 {
+            origin.set(Field::Theta, origin.column(Field::Superelevation));
+        }
+        TableRow {
+            s: p.s,
+            curvature: Some(p.curvature),
+            superelevation: Some(p.superelevation),
+            theta: Some(p.theta),
+            origin,
+            ..TableRow::default()
+        }
+    }
+}
+
+impl TableRow {
+    /// The row as a fully given point, if it is one (every quantity given, default shapes).
+    pub fn point(&self) -> Option<TablePoint> {
+        let plain = self
+            .transition
+            .is_none_or(|t| t == Transition::Shape(Shape::Linear))
+            && self.cant_transition.is_none_or(|s| s == Shape::Linear)
+            && self.vertical.is_none_or(|v| v == VerticalKind::Arc)
+            && self.h.is_none()
+            && self.c_v.is_none();
+        Some(TablePoint {
+            s: self.s,
+            curvature: self.curvature?,
+            superelevation: self.superelevation?,
+            theta: self.theta.unwrap_or(0.0),
+            origin: Location {
+                line: self.origin.line,
+                s_column: self.origin.column(Field::S),
+                curvature_column: self.origin.column(Field::Curvature),
+                superelevation_column: self.origin.column(Field::Superelevation),
+            },
+        })
+        .filter(|_| plain)
+    }
+}
+
+/// Settings of a build (SPEC sections 1 and 6), SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// Largest node interval [m].
@@ -71,6 +257,10 @@ pub struct Settings {
     pub heading: f64,
     /// asin or atan for φ_t.
     pub bank_formula: BankFormula,
+    /// Whether φ_t or the cant follows the cant shape.
+    pub bank_interpolation: BankInterpolation,
+    /// Whether stations are arc lengths or horizontal distances.
+    pub stationing: Stationing,
 }
 
 impl Default for Settings {
@@ -82,6 +272,23 @@ impl Default for Settings {
             origin: [0.0; 3],
             heading: 0.0,
             bank_formula: BankFormula::Asin,
+            bank_interpolation: BankInterpolation::Angle,
+            stationing: Stationing::Arc,
+        }
+    }
+}
+
+impl Settings {
+    /// The settings the geometry needs (all but the node spacing).
+    pub fn track_settings(&self) -> TrackSettings {
+        TrackSettings {
+            cant_base: self.cant_base,
+            gravity: self.gravity,
+            origin: self.origin,
+            heading: self.heading,
+            bank_formula: self.bank_formula,
+            bank_interpolation: self.bank_interpolation,
+            stationing: self.stationing,
         }
     }
 }
@@ -97,6 +304,10 @@ pub struct SettingsOverride {
     pub gravity: Option<f64>,
     /// `--bank-formula`.
     pub bank_formula: Option<BankFormula>,
+    /// `--bank-interpolation`.
+    pub bank_interpolation: Option<BankInterpolation>,
+    /// `--stationing`.
+    pub stationing: Option<Stationing>,
 }
 
 impl SettingsOverride {
@@ -107,6 +318,8 @@ impl SettingsOverride {
             "cant_base" => self.cant_base.is_some(),
             "gravity" => self.gravity.is_some(),
             "bank_formula" => self.bank_formula.is_some(),
+            "bank_interpolation" => self.bank_interpolation.is_some(),
+            "stationing" => self.stationing.is_some(),
             _ => false,
         }
     }
@@ -125,23 +338,84 @@ impl SettingsOverride {
         if let Some(v) = self.bank_formula {
             base.bank_formula = v;
         }
+        if let Some(v) = self.bank_interpolation {
+            base.bank_interpolation = v;
+        }
+        if let Some(v) = self.stationing {
+            base.stationing = v;
+        }
         base
     }
 }
 
-/// A validated track input: the points, the file they came from, and the settings.
+/// A validated track input: the rows, the file they came from, the settings
+/// and the alignment they make.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackInput {
     /// The output name: the input file's stem (`table1.toml` → `table1`).
     pub name: String,
     /// The file the user named (the TOML, or the CSV).
     pub path: PathBuf,
-    /// The file the points were read from (the CSV a TOML refers to, or `path`).
+    /// The file the rows were read from (the CSV a TOML refers to, or `path`).
     pub points_path: PathBuf,
-    /// At least two points, s strictly increasing, |e| < B.
-    pub points: Vec<TablePoint>,
+    /// At least two rows, s strictly increasing, |e| < B.
+    pub rows: Vec<TableRow>,
     /// Settings after command-line overrides.
     pub settings: Settings,
+    /// The horizontal, vertical and cant layouts of the rows.
+    pub alignment: Alignment,
+}
+
+impl TrackInput {
+    /// A track input made in memory (a fitted or generated table): the rows
+    /// are checked as a file's are, `path` names them in messages.
+    pub fn from_rows(
+        name: &str,
+        path: &Path,
+        rows: Vec<TableRow>,
+        settings: Settings,
+    ) -> Result<TrackInput, InputError> {
+        validate::check_settings(&settings).map_err(|(_, m)| InputError::new(path, 0, 0, m))?;
+        validate::check_rows(path, &rows, &settings)?;
+        let alignment = table::alignment(path, &rows, &settings)?;
+        Ok(TrackInput {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            points_path: path.to_path_buf(),
+            rows,
+            settings,
+            alignment,
+        })
+    }
+
+    /// [`TrackInput::from_rows`] of fully given points.
+    pub fn from_points(
+        name: &str,
+        path: &Path,
+        points: &[TablePoint],
+        settings: Settings,
+    ) -> Result<TrackInput, InputError> {
+        Self::from_rows(
+            name,
+            path,
+            points.iter().copied().map(TableRow::from).collect(),
+            settings,
+        )
+    }
+
+    /// The track of the input.
+    pub fn track(&self) -> crate::geometry::Track {
+        crate::geometry::Track::new(&self.alignment)
+    }
+}
+
+/// The track of fully given `points` (a generated or fitted table), checked
+/// as a file's table is; errors name the file `"points"`.
+pub fn track_of(
+    points: &[TablePoint],
+    settings: Settings,
+) -> Result<crate::geometry::Track, InputError> {
+    Ok(TrackInput::from_points("points", Path::new("points"), points, settings)?.track())
 }
 
 /// Reads a track input by its extension: `.toml` as a TOML track file, anything else as a CSV segment table.
@@ -151,18 +425,18 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
     let is_toml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    let (points_path, points, settings, locations) = if is_toml {
+    let (points_path, rows, settings, locations) = if is_toml {
         let parsed = toml::read_toml(path)?;
         (
             parsed.points_path,
-            parsed.points,
+            parsed.rows,
             parsed.settings,
             parsed.setting_locations,
         )
     } else {
         let text = read_text(path)?;
-        let points = csv::parse_table(path, &text, &Units::default())?;
-        (path.to_path_buf(), points, Settings::default(), Vec::new())
+        let rows = csv::parse_rows(path, &text, &Units::default())?;
+        (path.to_path_buf(), rows, Settings::default(), Vec::new())
     };
     let settings = overrides.apply(settings);
     if let Err((name, message)) = validate::check_settings(&settings) {
@@ -181,7 +455,8 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
         }
         .into());
     }
-    validate::check_points(&points_path, &points, &settings)?;
+    validate::check_rows(&points_path, &rows, &settings)?;
+    let alignment = table::alignment(&points_path, &rows, &settings)?;
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -190,8 +465,9 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
         name,
         path: path.to_path_buf(),
         points_path,
-        points,
+        rows,
         settings,
+        alignment,
     })
 }
 

@@ -8,6 +8,9 @@
 //! curvature = 0.0
 //! superelevation = 0.0
 //! theta = 0.0
+//! transition = "bloss"   # optional, per point: the law of the element starting here
+//! # cant_transition, h, vertical and c_v likewise (SPEC section 6); a point
+//! # without curvature, superelevation or theta has no breakpoint of it
 //! # ... or, instead, a CSV file relative to this file:
 //! # points_file = "table1.csv"
 //!
@@ -18,6 +21,8 @@
 //! origin = [0.0, 0.0, 0.0]
 //! heading = 0.0          # rad, counter-clockwise from +x
 //! bank_formula = "asin"  # or "atan"
+//! bank_interpolation = "angle"  # or "cant": which of φ_t and e follows the cant shape
+//! stationing = "arc"     # or "horizontal": s is the horizontal distance u
 //!
 //! [units]      # of the points; every key optional, SI by default
 //! station = "m"          # or "ft"
@@ -29,20 +34,23 @@
 //! theta = "rad"          # or "deg"
 //! ```
 
-use super::csv::{Quantity, COLUMN_NAMES};
-use super::{read_text, BankFormula, LineIndex, Location, Settings, TablePoint, Units};
+use super::csv::{set_name, set_number, Quantity};
+use super::{
+    read_text, BankFormula, BankInterpolation, Field, LineIndex, Settings, Stationing, TableRow,
+    Units,
+};
 use crate::error::{Error, InputError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
-/// What a TOML track file gives: the points, where they came from, and the settings.
+/// What a TOML track file gives: the rows, where they came from, and the settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParsedToml {
-    /// The file the points were read from.
+    /// The file the rows were read from.
     pub points_path: PathBuf,
-    /// The points, in file order, SI.
-    pub points: Vec<TablePoint>,
+    /// The rows, in file order, SI.
+    pub rows: Vec<TableRow>,
     /// The file's settings.
     pub settings: Settings,
     /// Line and column of each setting the file gives, by its `[settings]` key.
@@ -69,9 +77,14 @@ struct PointRow {
     curvature: Option<Spanned<f64>>,
     degree: Option<Spanned<f64>>,
     radius: Option<Spanned<f64>>,
-    superelevation: Spanned<f64>,
+    superelevation: Option<Spanned<f64>>,
     theta: Option<Spanned<f64>>,
     grade: Option<Spanned<f64>>,
+    transition: Option<Spanned<String>>,
+    cant_transition: Option<Spanned<String>>,
+    h: Option<Spanned<f64>>,
+    vertical: Option<Spanned<String>>,
+    c_v: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -83,6 +96,8 @@ struct SettingsFile {
     origin: Option<Spanned<[f64; 3]>>,
     heading: Option<Spanned<f64>>,
     bank_formula: Option<BankFormula>,
+    bank_interpolation: Option<BankInterpolation>,
+    stationing: Option<Stationing>,
 }
 
 /// Reads and checks the format of a TOML track file (the table rules are checked by the caller).
@@ -105,7 +120,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
     let settings = settings_from(&file.settings, &at)?;
     let setting_locations = setting_locations(&file.settings, &lines);
     let units = file.units;
-    let (points_path, points) = match (file.points, file.points_file) {
+    let (points_path, rows) = match (file.points, file.points_file) {
         (Some(_), Some(f)) => {
             return Err(at(
                 f.span(),
@@ -133,11 +148,11 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
                 )
                 .into());
             }
-            let points = rows
+            let rows = rows
                 .iter()
-                .map(|row| point_from(row, &units, &at))
+                .map(|row| row_from(row, &units, &lines, &at))
                 .collect::<Result<Vec<_>, _>>()?;
-            (path.to_path_buf(), points)
+            (path.to_path_buf(), rows)
         }
         (None, Some(f)) => {
             let csv_path = path
@@ -170,13 +185,13 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
                 )),
                 other => other,
             })?;
-            let points = super::csv::parse_table(&csv_path, &csv_text, &units)?;
-            (csv_path, points)
+            let rows = super::csv::parse_rows(&csv_path, &csv_text, &units)?;
+            (csv_path, rows)
         }
     };
     Ok(ParsedToml {
         points_path,
-        points,
+        rows,
         settings,
         setting_locations,
     })
@@ -213,7 +228,7 @@ fn settings_from(
                     x.span(),
                     format!(
                         "{name} = {}: expected a positive number of {unit}",
-                        crate::output::number::format_f64(*x.get_ref())
+                        crate::number::format_f64(*x.get_ref())
                     ),
                 )),
             }
@@ -248,15 +263,24 @@ fn settings_from(
     if let Some(b) = file.bank_formula {
         settings.bank_formula = b;
     }
+    if let Some(b) = file.bank_interpolation {
+        settings.bank_interpolation = b;
+    }
+    if let Some(s) = file.stationing {
+        settings.stationing = s;
+    }
     Ok(settings)
 }
 
-fn point_from(
+fn row_from(
     row: &PointRow,
     units: &Units,
+    lines: &LineIndex,
     at: &dyn Fn(std::ops::Range<usize>, String) -> InputError,
-) -> Result<TablePoint, InputError> {
-    let convert = |q: Quantity, v: &Spanned<f64>| -> Result<f64, InputError> {
+) -> Result<TableRow, InputError> {
+    let mut out = TableRow::default();
+    out.origin.line = lines.locate(row.s.span().start).0;
+    let number = |q: Quantity, v: &Spanned<f64>, out: &mut TableRow| -> Result<(), InputError> {
         let value = *v.get_ref();
         if !value.is_finite() {
             return Err(at(
@@ -267,43 +291,51 @@ fn point_from(
                 ),
             ));
         }
-        q.to_si(value, units).map_err(|m| at(v.span(), m))
+        let si = q.to_si(value, units).map_err(|m| at(v.span(), m))?;
+        set_number(out, q, si);
+        out.origin.set(q.field(), lines.locate(v.span().start).1);
+        Ok(())
     };
-    let (cq, cv) = one_of(
+    number(Quantity::S, &row.s, &mut out)?;
+    if let Some((q, v)) = one_of(
         &[
             (Quantity::Curvature, &row.curvature),
             (Quantity::Degree, &row.degree),
             (Quantity::Radius, &row.radius),
         ],
         at,
-    )?
-    .ok_or_else(|| {
-        at(
-            row.s.span(),
-            format!("point without a curvature: expected {COLUMN_NAMES}"),
-        )
-    })?;
-    let theta = match one_of(
+    )? {
+        number(q, v, &mut out)?;
+    }
+    if let Some(v) = &row.superelevation {
+        number(Quantity::Superelevation, v, &mut out)?;
+    }
+    if let Some((q, v)) = one_of(
         &[(Quantity::Theta, &row.theta), (Quantity::Grade, &row.grade)],
         at,
     )? {
-        Some((q, v)) => convert(q, v)?,
-        None => 0.0,
-    };
-    let column = |v: &Spanned<f64>| line_column_of(at, v.span());
-    let (line, s_column) = column(&row.s);
-    Ok(TablePoint {
-        s: convert(Quantity::S, &row.s)?,
-        curvature: convert(cq, cv)?,
-        superelevation: convert(Quantity::Superelevation, &row.superelevation)?,
-        theta,
-        origin: Location {
-            line,
-            s_column,
-            curvature_column: column(cv).1,
-            superelevation_column: column(&row.superelevation).1,
-        },
-    })
+        number(q, v, &mut out)?;
+    }
+    for (q, v) in [(Quantity::H, &row.h), (Quantity::CV, &row.c_v)] {
+        if let Some(v) = v {
+            number(q, v, &mut out)?;
+        }
+    }
+    for (q, v) in [
+        (Quantity::Transition, &row.transition),
+        (Quantity::CantTransition, &row.cant_transition),
+        (Quantity::Vertical, &row.vertical),
+    ] {
+        if let Some(v) = v {
+            set_name(&mut out, q, v.get_ref()).map_err(|m| at(v.span(), m))?;
+            out.origin.set(q.field(), lines.locate(v.span().start).1);
+        }
+    }
+    // A point must say where it is, even when it gives nothing else.
+    if out.origin.column(Field::S) == 0 {
+        out.origin.set(Field::S, 1);
+    }
+    Ok(out)
 }
 
 /// The one quantity given among alternatives (`None` if none is); two given is an error at the second.
@@ -328,16 +360,6 @@ fn one_of<'a>(
     Ok(first)
 }
 
-/// Line and column of a span, recovered through the error constructor so that
-/// both use the same text.
-fn line_column_of(
-    at: &dyn Fn(std::ops::Range<usize>, String) -> InputError,
-    span: std::ops::Range<usize>,
-) -> (u64, u64) {
-    let e = at(span, String::new());
-    (e.line, e.column)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -355,12 +377,12 @@ mod tests {
              [units]\nstation = \"ft\"\nsuperelevation = \"in\"\ngrade = \"percent\"\n",
         )
         .unwrap();
-        assert_eq!(p.points.len(), 2);
-        assert_eq!(p.points[1].s, 45.72);
-        assert_eq!(p.points[1].superelevation, 0.0381);
-        assert_eq!(p.points[1].theta, 0.005f64.atan());
-        assert!((p.points[1].curvature - 2.5f64.to_radians().sin() / 15.24).abs() < 1e-18);
-        assert_eq!(p.points[1].origin.line, 6);
+        assert_eq!(p.rows.len(), 2);
+        assert_eq!(p.rows[1].s, 45.72);
+        assert_eq!(p.rows[1].superelevation, Some(0.0381));
+        assert_eq!(p.rows[1].theta, Some(0.005f64.atan()));
+        assert!((p.rows[1].curvature.unwrap() - 2.5f64.to_radians().sin() / 15.24).abs() < 1e-18);
+        assert_eq!(p.rows[1].origin.line, 6);
         assert_eq!(p.settings.spacing, 0.5);
     }
 

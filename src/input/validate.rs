@@ -1,8 +1,9 @@
 //! The rules a segment table must satisfy (SPEC section 1).
 
-use super::{Settings, TablePoint};
+use super::{Field, Settings, TablePoint, TableRow, Transition, VerticalKind};
 use crate::error::InputError;
-use crate::output::number::format_f64;
+use crate::geometry::shape::Shape;
+use crate::number::format_f64;
 use std::path::Path;
 
 /// Largest |s| accepted [m]: 100,000 km, more than any railway's length, and far
@@ -89,34 +90,50 @@ pub fn check_settings(settings: &Settings) -> Result<(), (&'static str, String)>
     Ok(())
 }
 
-/// Checks at least two points, s strictly increasing, |e| < B; the error names the offending row and column.
+/// Checks fully given points as [`check_rows`] does.
 pub fn check_points(
     file: &Path,
     points: &[TablePoint],
     settings: &Settings,
 ) -> Result<(), InputError> {
+    let rows: Vec<TableRow> = points.iter().copied().map(TableRow::from).collect();
     check_settings(settings).map_err(|(_, m)| InputError::new(file, 0, 0, m))?;
-    if points.len() < 2 {
-        let (line, column) = points
+    check_rows(file, &rows, settings)
+}
+
+/// Checks the rules of a table (SPEC sections 1 and 6): at least two rows,
+/// s strictly increasing, the first and last rows giving every quantity
+/// the table has, values within the documented limits, shapes only where an
+/// element starts; the error names the offending row and column.
+pub fn check_rows(file: &Path, rows: &[TableRow], settings: &Settings) -> Result<(), InputError> {
+    // A field the row does not have is located at its station.
+    let at = |row: &TableRow, field: Field, message: String| {
+        let column = match row.origin.column(field) {
+            0 => row.origin.column(Field::S),
+            c => c,
+        };
+        InputError::new(file, row.origin.line, column.max(1), message)
+    };
+    if rows.len() < 2 {
+        let (line, column) = rows
             .last()
-            .map_or((1, 1), |p| (p.origin.line, p.origin.s_column));
+            .map_or((1, 1), |p| (p.origin.line, p.origin.column(Field::S)));
         return Err(InputError::new(
             file,
             line,
             column,
             format!(
                 "{} point(s): a segment table needs at least two points (the start and the end of a segment)",
-                points.len()
+                rows.len()
             ),
         ));
     }
-    for pair in points.windows(2) {
+    for pair in rows.windows(2) {
         let (prev, p) = (&pair[0], &pair[1]);
         if p.s <= prev.s {
-            return Err(InputError::new(
-                file,
-                p.origin.line,
-                p.origin.s_column,
+            return Err(at(
+                p,
+                Field::S,
                 format!(
                     "s = {} m is not greater than s = {} m on line {}: s must be strictly increasing",
                     format_f64(p.s),
@@ -126,12 +143,32 @@ pub fn check_points(
             ));
         }
     }
-    for p in points {
+    let has_theta = rows.iter().any(|r| r.theta.is_some());
+    for (i, end) in [(0, "first"), (rows.len() - 1, "last")] {
+        let row = &rows[i];
+        for (given, field, what) in [
+            (row.curvature.is_some(), Field::Curvature, "curvature"),
+            (
+                row.superelevation.is_some(),
+                Field::Superelevation,
+                "superelevation",
+            ),
+            (row.theta.is_some() || !has_theta, Field::Theta, "theta"),
+        ] {
+            if !given {
+                return Err(at(
+                    row,
+                    field,
+                    format!("the {end} point has no {what}: the first and last points give every quantity the table has"),
+                ));
+            }
+        }
+    }
+    for (i, p) in rows.iter().enumerate() {
         if p.s.abs() > MAX_ABS_S {
-            return Err(InputError::new(
-                file,
-                p.origin.line,
-                p.origin.s_column,
+            return Err(at(
+                p,
+                Field::S,
                 format!(
                     "s = {} m: expected |s| ≤ {} m",
                     format_f64(p.s),
@@ -139,42 +176,115 @@ pub fn check_points(
                 ),
             ));
         }
-        if p.curvature.abs() > MAX_CURVATURE {
-            return Err(InputError::new(
-                file,
-                p.origin.line,
-                p.origin.curvature_column,
+        if let Some(c) = p.curvature.filter(|c| c.abs() > MAX_CURVATURE) {
+            return Err(at(
+                p,
+                Field::Curvature,
                 format!(
                     "curvature {} 1/m: expected |C_H| ≤ {MAX_CURVATURE} 1/m (a radius of at least 0.1 m)",
-                    format_f64(p.curvature)
+                    format_f64(c)
                 ),
             ));
         }
-        if p.superelevation.abs() >= settings.cant_base {
-            return Err(InputError::new(
-                file,
-                p.origin.line,
-                p.origin.superelevation_column,
+        if let Some(e) = p.superelevation.filter(|e| e.abs() >= settings.cant_base) {
+            return Err(at(
+                p,
+                Field::Superelevation,
                 format!(
                     "super-elevation {} m: expected |e| < cant base {} m",
-                    format_f64(p.superelevation),
+                    format_f64(e),
                     format_f64(settings.cant_base)
                 ),
+            ));
+        }
+        if let Some(c_v) = p.c_v.filter(|c| c.abs() > MAX_CURVATURE) {
+            return Err(at(
+                p,
+                Field::CV,
+                format!(
+                    "c_v {} 1/m: expected |C_V| ≤ {MAX_CURVATURE} 1/m",
+                    format_f64(c_v)
+                ),
+            ));
+        }
+        if let Some(h) = p.h.filter(|h| !(*h >= 0.0 && *h <= MAX_CANT_BASE)) {
+            return Err(at(
+                p,
+                Field::H,
+                format!(
+                    "h = {} m: expected a centre-of-gravity height between 0 and {} m",
+                    format_f64(h),
+                    format_f64(MAX_CANT_BASE)
+                ),
+            ));
+        }
+        let last = i + 1 == rows.len();
+        // A law names the element that starts on its row: the row must be a breakpoint of it.
+        for (named, starts, field, what) in [
+            (
+                p.transition.is_some(),
+                p.curvature.is_some(),
+                Field::Transition,
+                "transition",
+            ),
+            (p.h.is_some(), p.curvature.is_some(), Field::H, "h"),
+            (
+                p.cant_transition.is_some(),
+                p.superelevation.is_some(),
+                Field::CantTransition,
+                "cant_transition",
+            ),
+            (
+                p.vertical.is_some(),
+                p.theta.is_some(),
+                Field::Vertical,
+                "vertical",
+            ),
+            (p.c_v.is_some(), p.theta.is_some(), Field::CV, "c_v"),
+        ] {
+            if named && (last || !starts) {
+                let why = if last {
+                    "the last point starts no element".to_string()
+                } else {
+                    format!("{what} names the law of the element starting on its row, and this row has no breakpoint of that quantity")
+                };
+                return Err(at(p, field, format!("{what}: {why}")));
+            }
+        }
+        if p.h.is_some() && p.transition != Some(Transition::Shape(Shape::Viennese)) {
+            return Err(at(
+                p,
+                Field::H,
+                "h: the centre-of-gravity height belongs to a viennese transition".into(),
+            ));
+        }
+        if p.vertical == Some(VerticalKind::Clothoid) && p.c_v.is_none() {
+            return Err(at(
+                p,
+                Field::Vertical,
+                "vertical = clothoid needs c_v, the vertical curvature at its start".into(),
+            ));
+        }
+        if p.c_v.is_some() && p.vertical != Some(VerticalKind::Clothoid) {
+            return Err(at(
+                p,
+                Field::CV,
+                "c_v: the vertical curvature belongs to a vertical clothoid (vertical = clothoid)"
+                    .into(),
             ));
         }
     }
     // Counted in f64: a tiny spacing must give a count to print, not a saturated integer.
     let nodes: f64 = 1.0
-        + points
+        + rows
             .windows(2)
             .map(|w| ((w[1].s - w[0].s) / settings.spacing).ceil())
             .sum::<f64>();
     if nodes > MAX_NODES as f64 {
-        let last = points.last().expect("at least two points");
-        return Err(InputError::new(
-            file,
-            last.origin.line,
-            last.origin.s_column,
+        let last = rows.last().expect("at least two points");
+        return Err(at(
+            last,
+            Field::S,
             format!(
                 "{} nodes at spacing {} m: expected at most {MAX_NODES} (MCAP numbers messages with 32 bits); use a larger spacing",
                 if nodes < 1e15 { format!("{nodes:.0}") } else { format!("about {nodes:.2e}") },
@@ -182,14 +292,20 @@ pub fn check_points(
             ),
         ));
     }
-    for pair in points.windows(2) {
-        let turn = (pair[1].s - pair[0].s) * pair[0].curvature.abs().max(pair[1].curvature.abs());
+    // Each horizontal element may turn by at most MAX_SEGMENT_TURN.
+    let breaks: Vec<&TableRow> = rows.iter().filter(|r| r.curvature.is_some()).collect();
+    for pair in breaks.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let c = a
+            .curvature
+            .unwrap_or(0.0)
+            .abs()
+            .max(b.curvature.unwrap_or(0.0).abs());
+        let turn = (b.s - a.s) * c;
         if turn > MAX_SEGMENT_TURN {
-            let p = &pair[1];
-            return Err(InputError::new(
-                file,
-                p.origin.line,
-                p.origin.s_column,
+            return Err(at(
+                b,
+                Field::S,
                 format!(
                     "the segment ending here turns by up to {turn:.0} rad: expected at most {MAX_SEGMENT_TURN} rad per segment"
                 ),

@@ -1,17 +1,31 @@
-//! CSV node files and discontinuity reports (SPEC section 4).
+//! trackprep's own CSV files, written and read back in one place (SPEC
+//! section 4): `<name>.nodes.csv` (the columns of [`crate::columns`]) and
+//! `<name>.joints.csv` (the quantities of [`crate::report`]).
+//!
+//! The readers stream: a line at a time, each at most
+//! [`crate::input::file::MAX_LINE_BYTES`], so memory does not grow with the file.
 
-use super::number::{push_f64, push_opt, push_usize};
-use crate::mesh::{Mesh, Node};
-use crate::report::{JointRow, QUANTITIES, SIDES};
+use crate::columns::{node_header, NodeRow};
+use crate::error::{excerpt, Error, InputError};
+use crate::geometry::{Changed, SegmentKind};
+use crate::input::csv::parse_number;
+use crate::input::file::read_line_bounded;
+use crate::mesh::Mesh;
+use crate::report::{quantity_index, JointRow, QUANTITIES, SIDES};
 use rayon::prelude::*;
-use std::io::{self, Write};
+use std::io::{self, BufRead, Write};
+use std::path::{Path, PathBuf};
 
-/// Header of `<name>.nodes.csv`, exactly as SPEC section 4 gives it.
-pub const NODE_HEADER: &str = "s,x,y,z,psi,theta,phi_frenet,phi_linear,c_h,c_v,kappa,tau_frenet,tau_linear,n_x,n_y,n_z,n_z_linear,balance_speed_frenet,balance_speed_linear,balance_speed_track,q_w,q_x,q_y,q_z,segment,kind";
+/// The key columns that start every joints report, before the quantities.
+pub const JOINT_KEYS: [&str; 4] = ["joint", "s", "left_kind", "right_kind"];
 
-/// Header of `<name>.joints.csv`: `joint,s,left_kind,right_kind` and, per quantity, left, right and jump.
+/// The columns that end a joints report after the quantities: the joint's station and which layouts change there.
+pub const JOINT_TRAILERS: [&str; 2] = ["station", "changed"];
+
+/// Header of `<name>.joints.csv`: `joint,s,left_kind,right_kind`, per
+/// quantity its left, right and jump, then `station,changed`.
 pub fn joint_header() -> String {
-    let mut h = String::from("joint,s,left_kind,right_kind");
+    let mut h = JOINT_KEYS.join(",");
     for q in &QUANTITIES {
         for side in SIDES {
             h.push(',');
@@ -20,51 +34,11 @@ pub fn joint_header() -> String {
             h.push_str(side);
         }
     }
+    for t in JOINT_TRAILERS {
+        h.push(',');
+        h.push_str(t);
+    }
     h
-}
-
-/// Appends one node row (with its newline).
-pub fn push_node_row(out: &mut Vec<u8>, node: &Node) {
-    let st = &node.state;
-    let values = [
-        st.s,
-        node.position[0],
-        node.position[1],
-        node.position[2],
-        st.psi,
-        st.theta,
-        st.phi_frenet,
-        st.phi_linear,
-        st.c_h,
-        st.c_v,
-        st.kappa,
-        st.tau_frenet,
-        st.tau_linear,
-        st.normal[0],
-        st.normal[1],
-        st.normal[2],
-        st.n_z_linear,
-    ];
-    for v in values {
-        push_f64(out, v);
-        out.push(b',');
-    }
-    for v in [
-        st.balance_speed_frenet,
-        st.balance_speed_linear,
-        st.balance_speed_track,
-    ] {
-        push_opt(out, v);
-        out.push(b',');
-    }
-    for v in st.quaternion {
-        push_f64(out, v);
-        out.push(b',');
-    }
-    push_usize(out, node.segment);
-    out.push(b',');
-    out.extend_from_slice(node.kind.name().as_bytes());
-    out.push(b'\n');
 }
 
 /// What a writer wrote.
@@ -81,9 +55,10 @@ pub struct WriteStats {
 /// whatever the node count and the bytes do not depend on the thread count.
 pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStats> {
     let mut stats = WriteStats::default();
-    out.write_all(NODE_HEADER.as_bytes())?;
+    let header = node_header();
+    out.write_all(header.as_bytes())?;
     out.write_all(b"\n")?;
-    stats.bytes += NODE_HEADER.len() as u64 + 1;
+    stats.bytes += header.len() as u64 + 1;
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
     let batch = (rayon::current_num_threads() * 2).max(2);
     for group in ranges.chunks(batch) {
@@ -92,9 +67,9 @@ pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStat
             .map_init(Vec::new, |nodes, range| {
                 nodes.clear();
                 mesh.nodes_into(range.clone(), nodes);
-                let mut text = Vec::with_capacity(nodes.len() * 480);
+                let mut text = Vec::with_capacity(nodes.len() * 500);
                 for node in nodes.iter() {
-                    push_node_row(&mut text, node);
+                    NodeRow::from(node).push_csv(&mut text);
                 }
                 text
             })
@@ -108,25 +83,37 @@ pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStat
     Ok(stats)
 }
 
+/// Appends one joints-report row (with its newline).
+pub fn push_joint_row(text: &mut Vec<u8>, j: &JointRow) {
+    use crate::number::{push_f64, push_opt, push_usize};
+    push_usize(text, j.index);
+    text.push(b',');
+    push_f64(text, j.s);
+    text.push(b',');
+    text.extend_from_slice(j.left_kind.name().as_bytes());
+    text.push(b',');
+    text.extend_from_slice(j.right_kind.name().as_bytes());
+    for value in j.values.iter().flatten() {
+        text.push(b',');
+        push_opt(text, *value);
+    }
+    text.push(b',');
+    push_opt(text, j.station);
+    text.push(b',');
+    if let Some(c) = j.changed {
+        text.extend_from_slice(c.name().as_bytes());
+    }
+    text.push(b'\n');
+}
+
 /// Writes the discontinuity report.
 pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<WriteStats> {
     let header = joint_header();
-    let mut text = Vec::with_capacity(header.len() + 1 + joints.len() * 600);
+    let mut text = Vec::with_capacity(header.len() + 1 + joints.len() * 700);
     text.extend_from_slice(header.as_bytes());
     text.push(b'\n');
     for j in joints {
-        push_usize(&mut text, j.index);
-        text.push(b',');
-        push_f64(&mut text, j.s);
-        text.push(b',');
-        text.extend_from_slice(j.left_kind.name().as_bytes());
-        text.push(b',');
-        text.extend_from_slice(j.right_kind.name().as_bytes());
-        for value in j.values.iter().flatten() {
-            text.push(b',');
-            push_opt(&mut text, *value);
-        }
-        text.push(b'\n');
+        push_joint_row(&mut text, j);
     }
     out.write_all(&text)?;
     Ok(WriteStats {
@@ -146,12 +133,462 @@ pub enum CsvKind {
 
 /// The kind of a trackprep CSV file from its header line, `None` if it is neither.
 pub fn csv_kind(header: &str) -> Option<CsvKind> {
-    let header = header.trim_end_matches(['\r', '\n']);
-    if header == NODE_HEADER {
+    let header = header
+        .trim_start_matches('\u{feff}')
+        .trim_end_matches(['\r', '\n']);
+    if header == node_header() {
         Some(CsvKind::Nodes)
     } else if header == joint_header() {
         Some(CsvKind::Joints)
     } else {
         None
+    }
+}
+
+/// A line of a trackprep CSV file split into trimmed fields.
+fn fields(line: &str) -> Vec<&str> {
+    line.split(',').map(str::trim).collect()
+}
+
+/// The rows of a node file, one at a time: the header checked against SPEC
+/// section 4, every row's fields against their columns, s increasing.
+pub struct NodeReader<R> {
+    path: PathBuf,
+    reader: R,
+    buf: Vec<u8>,
+    line: u64,
+    previous_s: f64,
+    done: bool,
+}
+
+impl NodeReader<io::BufReader<std::fs::File>> {
+    /// Opens the node file `path` and checks its header.
+    pub fn open(path: &Path) -> Result<Self, Error> {
+        let file = crate::input::file::open_input(path)?;
+        NodeReader::new(path, io::BufReader::new(file))
+    }
+}
+
+impl<R: BufRead> NodeReader<R> {
+    /// Reads a node file from `reader`; `path` names it in messages.
+    pub fn new(path: &Path, mut reader: R) -> Result<Self, Error> {
+        let mut buf = Vec::new();
+        read_line_bounded(&mut reader, &mut buf, path, 1)?;
+        let header = String::from_utf8_lossy(&buf);
+        if csv_kind(&header) != Some(CsvKind::Nodes) {
+            return Err(InputError::new(
+                path,
+                1,
+                1,
+                format!("not a node file: expected the header `{}`", node_header()),
+            )
+            .into());
+        }
+        Ok(NodeReader {
+            path: path.to_path_buf(),
+            reader,
+            buf,
+            line: 1,
+            previous_s: f64::NEG_INFINITY,
+            done: false,
+        })
+    }
+
+    fn read(&mut self) -> Result<Option<NodeRow>, Error> {
+        let path = self.path.as_path();
+        loop {
+            self.line += 1;
+            if !read_line_bounded(&mut self.reader, &mut self.buf, path, self.line)? {
+                return Ok(None);
+            }
+            let text = std::str::from_utf8(&self.buf)
+                .map_err(|_| InputError::new(path, self.line, 1, "not UTF-8 text"))?
+                .trim_end_matches(['\n', '\r']);
+            if text.trim().is_empty() {
+                continue;
+            }
+            let row = NodeRow::from_fields(fields(text))
+                .map_err(|(col, m)| InputError::new(path, self.line, col as u64 + 1, m))?;
+            let s = row.values[0];
+            if s <= self.previous_s {
+                return Err(InputError::new(
+                    path,
+                    self.line,
+                    1,
+                    format!(
+                        "s = {} does not follow s = {}: node files are ordered by s",
+                        crate::number::format_f64(s),
+                        crate::number::format_f64(self.previous_s)
+                    ),
+                )
+                .into());
+            }
+            self.previous_s = s;
+            return Ok(Some(row));
+        }
+    }
+}
+
+impl<R: BufRead> Iterator for NodeReader<R> {
+    type Item = Result<NodeRow, Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let result = self.read().transpose();
+        // The first error, or the end, ends the file: nothing after it is read.
+        self.done = !matches!(result, Some(Ok(_)));
+        result
+    }
+}
+
+/// What a joints report header must hold, for messages.
+const EXPECTED_JOINT_COLUMNS: &str = "joint, s, left_kind, right_kind, then <q>_left, <q>_right \
+and <q>_jump for each quantity q (c_h, c_v, kappa, phi_frenet, …), optionally station and changed";
+
+/// The quantity and side of a `<q>_<side>` column name.
+fn value_column(name: &str) -> Option<(usize, usize)> {
+    let (q, side) = name.rsplit_once('_')?;
+    let side = SIDES.iter().position(|s| *s == side)?;
+    Some((quantity_index(q)?, side))
+}
+
+/// Which column (0-based) of a joints report holds what.
+#[derive(Debug, Clone)]
+struct JointsLayout {
+    keys: [usize; 4],
+    values: [[Option<usize>; 3]; QUANTITIES.len()],
+    station: Option<usize>,
+    changed: Option<usize>,
+    width: usize,
+}
+
+impl JointsLayout {
+    fn from_header(path: &Path, line: u64, names: &[&str]) -> Result<JointsLayout, InputError> {
+        let mut keys: [Option<usize>; 4] = [None; 4];
+        let mut values = [[None; 3]; QUANTITIES.len()];
+        let (mut station, mut changed) = (None, None);
+        for (i, name) in names.iter().enumerate() {
+            let slot = if let Some(k) = JOINT_KEYS.iter().position(|k| k == name) {
+                &mut keys[k]
+            } else if *name == "station" {
+                &mut station
+            } else if *name == "changed" {
+                &mut changed
+            } else if let Some((q, side)) = value_column(name) {
+                &mut values[q][side]
+            } else {
+                return Err(InputError::new(
+                    path,
+                    line,
+                    i as u64 + 1,
+                    format!(
+                        "unknown column `{}` in a joints report: expected {EXPECTED_JOINT_COLUMNS}",
+                        excerpt(name)
+                    ),
+                ));
+            };
+            if let Some(first) = *slot {
+                return Err(InputError::new(
+                    path,
+                    line,
+                    i as u64 + 1,
+                    format!("column `{name}` repeats column {}: give it once", first + 1),
+                ));
+            }
+            *slot = Some(i);
+        }
+        let missing = |what: String| {
+            InputError::new(
+                path,
+                line,
+                names.len() as u64 + 1,
+                format!("missing column `{what}`: expected {EXPECTED_JOINT_COLUMNS}"),
+            )
+        };
+        let mut found = [0usize; 4];
+        for (k, key) in JOINT_KEYS.iter().enumerate() {
+            found[k] = keys[k].ok_or_else(|| missing(key.to_string()))?;
+        }
+        let mut any = false;
+        for (q, sides) in values.iter().enumerate() {
+            let present = sides.iter().filter(|c| c.is_some()).count();
+            if present > 0 && present < 3 {
+                let side = (0..3)
+                    .find(|&s| sides[s].is_none())
+                    .expect("a side is missing");
+                return Err(missing(format!("{}_{}", QUANTITIES[q].name, SIDES[side])));
+            }
+            any |= present == 3;
+        }
+        if !any {
+            return Err(missing("<q>_left".to_string()));
+        }
+        Ok(JointsLayout {
+            keys: found,
+            values,
+            station,
+            changed,
+            width: names.len(),
+        })
+    }
+}
+
+/// The rows of a joints report (SPEC section 4), one at a time. Columns are
+/// found by name, in any order; a quantity without columns is absent (its
+/// values `None`). Blank lines and `#` comments are skipped; joints must
+/// come in increasing s.
+pub struct JointsReader<R> {
+    path: PathBuf,
+    reader: R,
+    buf: Vec<u8>,
+    line: u64,
+    layout: JointsLayout,
+    header_line: u64,
+    previous: Option<(f64, u64)>,
+}
+
+impl JointsReader<io::BufReader<std::fs::File>> {
+    /// Opens the joints report `path` and reads its header.
+    pub fn open(path: &Path) -> Result<Self, Error> {
+        let file = crate::input::file::open_input(path)?;
+        JointsReader::new(path, io::BufReader::new(file))
+    }
+}
+
+/// The next line of `reader` that is neither blank nor a `#` comment, BOM and line end removed.
+fn data_line<'b>(
+    reader: &mut impl BufRead,
+    buf: &'b mut Vec<u8>,
+    path: &Path,
+    line: &mut u64,
+) -> Result<Option<&'b str>, Error> {
+    loop {
+        *line += 1;
+        if !read_line_bounded(reader, buf, path, *line)? {
+            return Ok(None);
+        }
+        let ok = std::str::from_utf8(buf).is_ok();
+        if !ok {
+            return Err(InputError::new(
+                path,
+                *line,
+                1,
+                "not UTF-8 text: expected a joints report",
+            )
+            .into());
+        }
+        let text = std::str::from_utf8(buf).expect("checked");
+        let t = text.trim_start_matches('\u{feff}').trim();
+        if !t.is_empty() && !t.starts_with('#') {
+            break;
+        }
+    }
+    let text = std::str::from_utf8(buf).expect("checked");
+    Ok(Some(
+        text.trim_start_matches('\u{feff}')
+            .trim_end_matches(['\n', '\r']),
+    ))
+}
+
+impl<R: BufRead> JointsReader<R> {
+    /// Reads a joints report from `reader`; `path` names it in messages.
+    pub fn new(path: &Path, mut reader: R) -> Result<Self, Error> {
+        let mut buf = Vec::new();
+        let mut line = 0;
+        let header = data_line(&mut reader, &mut buf, path, &mut line)?.ok_or_else(|| {
+            InputError::new(path, 1, 1, "empty file: expected a joints report header")
+        })?;
+        let layout = JointsLayout::from_header(path, line, &fields(header))?;
+        Ok(JointsReader {
+            path: path.to_path_buf(),
+            reader,
+            buf: Vec::new(),
+            line,
+            layout,
+            header_line: line,
+            previous: None,
+        })
+    }
+
+    /// The 1-based line of the header.
+    pub fn header_line(&self) -> u64 {
+        self.header_line
+    }
+
+    /// Which quantities the report has columns for.
+    pub fn quantities(&self) -> [bool; QUANTITIES.len()] {
+        let mut has = [false; QUANTITIES.len()];
+        for (h, sides) in has.iter_mut().zip(&self.layout.values) {
+            *h = sides[0].is_some();
+        }
+        has
+    }
+
+    /// The next row, checked: numbers finite, kinds known, s increasing.
+    pub fn next_row(&mut self) -> Result<Option<JointRow>, Error> {
+        let path = self.path.clone();
+        let path = path.as_path();
+        let Some(text) = data_line(&mut self.reader, &mut self.buf, path, &mut self.line)? else {
+            return Ok(None);
+        };
+        let line = self.line;
+        let layout = &self.layout;
+        let row = fields(text);
+        let at = |col: usize, message: String| -> Error {
+            InputError::new(path, line, col as u64 + 1, message).into()
+        };
+        if row.len() != layout.width {
+            return Err(at(
+                row.len().min(layout.width),
+                format!(
+                    "{} fields, expected {} as in the header",
+                    row.len(),
+                    layout.width
+                ),
+            ));
+        }
+        let [c_joint, c_s, c_left, c_right] = layout.keys;
+        let index = row[c_joint]
+            .parse::<usize>()
+            .ok()
+            .filter(|&i| i >= 1)
+            .ok_or_else(|| {
+                at(
+                    c_joint,
+                    format!(
+                        "joint: `{}` is not a joint index: expected a whole number ≥ 1",
+                        excerpt(row[c_joint])
+                    ),
+                )
+            })?;
+        let s = parse_number(row[c_s]).map_err(|m| at(c_s, format!("s: {m}")))?;
+        let kind = |col: usize, name: &str| -> Result<SegmentKind, Error> {
+            SegmentKind::from_name(row[col]).ok_or_else(|| {
+                at(
+                    col,
+                    format!(
+                        "{name}: `{}` is not a segment kind: expected tangent, spiral or curve",
+                        excerpt(row[col])
+                    ),
+                )
+            })
+        };
+        let (left_kind, right_kind) = (kind(c_left, "left_kind")?, kind(c_right, "right_kind")?);
+        let mut values = [[None; 3]; QUANTITIES.len()];
+        for (q, sides) in layout.values.iter().enumerate() {
+            for (side, col) in sides.iter().enumerate() {
+                let Some(col) = *col else { continue };
+                let field = row[col];
+                if field.is_empty() {
+                    continue; // an empty field is an undefined value (SPEC section 4)
+                }
+                let v = parse_number(field).map_err(|m| {
+                    at(
+                        col,
+                        format!(
+                            "{}_{}: {m}: expected a number, or an empty field for undefined",
+                            QUANTITIES[q].name, SIDES[side]
+                        ),
+                    )
+                })?;
+                values[q][side] = Some(v);
+            }
+        }
+        let station = match layout.station.map(|c| (c, row[c])) {
+            Some((c, f)) if !f.is_empty() => {
+                Some(parse_number(f).map_err(|m| at(c, format!("station: {m}")))?)
+            }
+            _ => None,
+        };
+        let changed = match layout.changed.map(|c| (c, row[c])) {
+            Some((c, f)) => Some(Changed::from_name(f).ok_or_else(|| {
+                at(
+                    c,
+                    format!(
+                        "changed: `{}` is not horizontal, vertical and/or cant joined by +",
+                        excerpt(f)
+                    ),
+                )
+            })?),
+            None => None,
+        };
+        if let Some((prev, prev_line)) = self.previous {
+            if s <= prev {
+                return Err(at(
+                    c_s,
+                    format!(
+                        "s = {} is not greater than s = {} on line {prev_line}: joints must be in increasing s",
+                        row[c_s],
+                        crate::number::format_f64(prev),
+                    ),
+                ));
+            }
+        }
+        self.previous = Some((s, line));
+        Ok(Some(JointRow {
+            index,
+            s,
+            left_kind,
+            right_kind,
+            values,
+            station,
+            changed,
+        }))
+    }
+}
+
+/// Every row of the joints report `path`.
+pub fn read_joints(path: &Path) -> Result<Vec<JointRow>, Error> {
+    let mut reader = JointsReader::open(path)?;
+    let mut joints = Vec::new();
+    while let Some(j) = reader.next_row()? {
+        joints.push(j);
+    }
+    Ok(joints)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn headers_are_told_apart() {
+        assert_eq!(csv_kind(&node_header()), Some(CsvKind::Nodes));
+        assert_eq!(
+            csv_kind(&format!("\u{feff}{}\r\n", joint_header())),
+            Some(CsvKind::Joints)
+        );
+        assert_eq!(csv_kind("s,curvature,superelevation"), None);
+        assert!(joint_header().ends_with(",phi_linear_rate_jump,station,changed"));
+    }
+
+    #[test]
+    fn joints_read_back_with_their_errors_located() {
+        let text = format!(
+            "{}\n1,30.48,tangent,spiral{}\n",
+            joint_header(),
+            ",1".repeat(QUANTITIES.len() * 3) + ",30.48,horizontal+cant"
+        );
+        let mut r = JointsReader::new(Path::new("j.csv"), text.as_bytes()).unwrap();
+        let row = r.next_row().unwrap().unwrap();
+        assert_eq!((row.index, row.s, row.station), (1, 30.48, Some(30.48)));
+        assert_eq!(
+            row.changed,
+            Some(Changed {
+                horizontal: true,
+                vertical: false,
+                cant: true
+            })
+        );
+        assert!(r.next_row().unwrap().is_none());
+        let bad = text.replace("horizontal+cant", "sideways");
+        let mut r = JointsReader::new(Path::new("j.csv"), bad.as_bytes()).unwrap();
+        let e = r.next_row().unwrap_err().to_string();
+        assert!(
+            e.starts_with("j.csv:2:") && e.contains("changed: `sideways`"),
+            "{e}"
+        );
     }
 }

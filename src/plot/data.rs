@@ -11,12 +11,12 @@
 //! show ([`super::thin`]), so memory does not grow with the track.
 
 use super::thin::Thinner;
+use crate::columns::{column_index, NUMBER_COLUMNS};
+use crate::columns::{Col, NodeRow};
 use crate::error::{Error, InputError};
 use crate::geometry::{SegmentKind, Track};
-use crate::input::csv::parse_number;
 use crate::mesh::{Mesh, Node};
-use crate::output::csv::{csv_kind, CsvKind, NODE_HEADER};
-use crate::output::mcap::records::NodeRecord;
+use crate::output::csv::{csv_kind, CsvKind, JointsReader, NodeReader};
 use crate::report::{JointRow, QUANTITIES};
 use std::convert::Infallible;
 use std::io::{BufRead, Read};
@@ -36,7 +36,7 @@ pub struct Run {
     /// The segment's nodes: its start (right-hand limits) through its end
     /// (left-hand limits), when the end limits are known. On a long track,
     /// only the nodes a figure can show (see [`super::thin`]).
-    pub samples: Vec<NodeRecord>,
+    pub samples: Vec<NodeRow>,
 }
 
 /// A joint as the plots mark it.
@@ -88,23 +88,25 @@ impl PlotData {
             let k = node.segment;
             if thin.current().is_some_and(|(segment, _)| segment != k) {
                 // Segment k starts at point k: joint k closes segment k − 1 with its left-hand limits.
-                let (left, _) = track.joint_limits(k);
+                let Some((left, _)) = track.joint_limits(k) else {
+                    continue;
+                };
                 let left = Node {
                     position: node.position,
                     state: left,
                     segment: k - 1,
-                    kind: track.segments[k - 1].kind,
+                    kind: track.segments()[k - 1].kind,
                 };
-                thin.push(NodeRecord::from(&left));
+                thin.push(NodeRow::from(&left));
                 thin.push_mark(JointMark {
                     index: k,
-                    s: track.segments[k].s_start,
-                    left_kind: track.segments[k - 1].kind,
-                    right_kind: track.segments[k].kind,
+                    s: track.segments()[k].s_start,
+                    left_kind: track.segments()[k - 1].kind,
+                    right_kind: track.segments()[k].kind,
                     position: node.position,
                 });
             }
-            thin.push(NodeRecord::from(&node));
+            thin.push(NodeRow::from(&node));
             node_count += 1;
         }
         let (runs, joints) = thin.finish();
@@ -112,11 +114,11 @@ impl PlotData {
             name: name.to_string(),
             runs,
             joints,
-            gravity: Some(track.settings.gravity),
+            gravity: Some(track.settings().gravity),
             left_limits: true,
             node_count,
-            segment_count: track.segments.len(),
-            joint_count: track.segments.len().saturating_sub(1),
+            segment_count: track.segments().len(),
+            joint_count: track.segments().len().saturating_sub(1),
         }
     }
 
@@ -129,7 +131,7 @@ impl PlotData {
     /// from the joint's node.
     pub fn from_records(
         name: &str,
-        records: impl IntoIterator<Item = NodeRecord>,
+        records: impl IntoIterator<Item = NodeRow>,
         report: Option<&[JointRow]>,
     ) -> PlotData {
         // Reports are written in increasing s: look rows up by bisection, unless given out of order.
@@ -162,13 +164,34 @@ impl PlotData {
         let nodes = NodeReader::open(path)?;
         match report {
             Some(report) => {
-                let mut rows = ReportReader::open(report)?;
+                let mut rows = ReportRows::open(report)?;
                 let data = from_stream(&name, nodes, true, |s| rows.at(s))?;
                 // A damaged report is refused, as when it was read whole, even past the last joint.
-                while rows.next_row()?.is_some() {}
+                while rows.reader.next_row()?.is_some() {}
+                if data.node_count == 0 {
+                    return Err(InputError::new(
+                        path,
+                        0,
+                        0,
+                        "a node file with no nodes: nothing to plot",
+                    )
+                    .into());
+                }
                 Ok(data)
             }
-            None => from_stream(&name, nodes, false, |_| Ok(None)),
+            None => {
+                let data = from_stream(&name, nodes, false, |_| Ok(None))?;
+                if data.node_count == 0 {
+                    return Err(InputError::new(
+                        path,
+                        0,
+                        0,
+                        "a node file with no nodes: nothing to plot",
+                    )
+                    .into());
+                }
+                Ok(data)
+            }
         }
     }
 
@@ -178,12 +201,12 @@ impl PlotData {
             .runs
             .first()
             .and_then(|r| r.samples.first())
-            .map_or(0.0, |n| n.s);
+            .map_or(0.0, |n| n.s());
         let last = self
             .runs
             .last()
             .and_then(|r| r.samples.last())
-            .map_or(0.0, |n| n.s);
+            .map_or(0.0, |n| n.s());
         (first, last)
     }
 
@@ -197,7 +220,7 @@ impl PlotData {
 /// Plot data from node records in order, with `joint_at(s)` the report row of the joint at s.
 fn from_stream<E>(
     name: &str,
-    records: impl IntoIterator<Item = Result<NodeRecord, E>>,
+    records: impl IntoIterator<Item = Result<NodeRow, E>>,
     report: bool,
     mut joint_at: impl FnMut(f64) -> Result<Option<JointRow>, E>,
 ) -> Result<PlotData, E> {
@@ -208,7 +231,7 @@ fn from_stream<E>(
     for record in records {
         let r = record?;
         if let Some((segment, kind)) = thin.current().filter(|&(seg, _)| seg != r.segment) {
-            let row = joint_at(r.s)?;
+            let row = joint_at(r.s())?;
             match &row {
                 Some(row) => {
                     let left = left_record(&r, row, segment);
@@ -219,10 +242,10 @@ fn from_stream<E>(
             }
             thin.push_mark(JointMark {
                 index: row.map_or(r.segment, |row| row.index),
-                s: r.s,
+                s: r.s(),
                 left_kind: kind,
                 right_kind: r.kind,
-                position: [r.x, r.y, r.z],
+                position: [r.at(Col::X), r.at(Col::Y), r.at(Col::Z)],
             });
             joint_count += 1;
         }
@@ -243,37 +266,30 @@ fn from_stream<E>(
     })
 }
 
-/// The left-hand limits at a joint: the joint node with the report's left values.
-fn left_record(joint_node: &NodeRecord, row: &JointRow, segment: usize) -> NodeRecord {
+/// The left-hand limits at a joint: the joint node with the report's left
+/// values of every quantity that is also a node column.
+fn left_record(joint_node: &NodeRow, row: &JointRow, segment: usize) -> NodeRow {
     let mut r = *joint_node;
-    let left = |name: &str| row.value(name, 0);
-    // The report leaves a value empty only where it is undefined (balance speeds);
-    // the others always have a left value, so the fallbacks never apply to a valid report.
-    r.c_h = left("c_h").unwrap_or(r.c_h);
-    r.c_v = left("c_v").unwrap_or(r.c_v);
-    r.kappa = left("kappa").unwrap_or(r.kappa);
-    r.phi_frenet = left("phi_frenet").unwrap_or(r.phi_frenet);
-    r.phi_linear = left("phi_linear").unwrap_or(r.phi_linear);
-    r.tau_frenet = left("tau_frenet").unwrap_or(r.tau_frenet);
-    r.tau_linear = left("tau_linear").unwrap_or(r.tau_linear);
-    r.n_z = left("n_z").unwrap_or(r.n_z);
-    r.n_z_linear = left("n_z_linear").unwrap_or(r.n_z_linear);
-    r.balance_speed_frenet = left("balance_speed_frenet");
-    r.balance_speed_linear = left("balance_speed_linear");
-    r.balance_speed_track = left("balance_speed_track");
+    for (q, values) in QUANTITIES.iter().zip(&row.values) {
+        if let Some(i) = column_index(q.name).filter(|&i| i < NUMBER_COLUMNS) {
+            // The report leaves a value empty only where it is undefined.
+            r.values[i] = values[0].unwrap_or(f64::NAN);
+        }
+    }
     r.segment = segment;
     r.kind = row.left_kind;
     r
 }
 
 /// g from a node's track balance speed, v² = g tan φ_t / C_H, where it is defined and well conditioned.
-fn gravity_from_track_speed(r: &NodeRecord) -> Option<f64> {
-    let v = r.balance_speed_track?;
-    let t = r.phi_linear.tan();
-    if v == 0.0 || t.abs() < 1e-6 || r.c_h == 0.0 {
+fn gravity_from_track_speed(r: &NodeRow) -> Option<f64> {
+    let v = r.opt(Col::BalanceSpeedTrack)?;
+    let t = r.at(Col::PhiLinear).tan();
+    let c_h = r.at(Col::CH);
+    if v == 0.0 || t.abs() < 1e-6 || c_h == 0.0 {
         return None;
     }
-    let g = v * v.abs() * r.c_h / t;
+    let g = v * v.abs() * c_h / t;
     (g.is_finite() && g > 0.0).then_some(g)
 }
 
@@ -350,154 +366,22 @@ const FIRST_LINE_LIMIT: u64 = 64 * 1024;
 ///
 /// Errors name the file, the line and the column (field number). Plotting
 /// reads the rows one at a time instead ([`PlotData::from_node_file`]).
-pub fn read_nodes(path: &Path) -> Result<Vec<NodeRecord>, Error> {
+pub fn read_nodes(path: &Path) -> Result<Vec<NodeRow>, Error> {
     NodeReader::open(path)?.collect()
 }
 
-/// The rows of a node file, one at a time, checked like [`read_nodes`] checks them.
-struct NodeReader {
-    path: PathBuf,
-    rows: csv::DeserializeRecordsIntoIter<std::io::BufReader<std::fs::File>, NodeRecord>,
-    count: u64,
-    previous_s: f64,
-    done: bool,
-}
-
-impl NodeReader {
-    /// Opens a node file and checks its header.
-    fn open(path: &Path) -> Result<NodeReader, Error> {
-        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .from_reader(std::io::BufReader::new(file));
-        let header = reader
-            .headers()
-            .map_err(|e| csv_error(path, e))?
-            .iter()
-            .collect::<Vec<_>>()
-            .join(",");
-        if header.trim_start_matches('\u{feff}') != NODE_HEADER {
-            return Err(InputError::new(
-                path,
-                1,
-                0,
-                format!("not a node file: expected the header `{NODE_HEADER}`"),
-            )
-            .into());
-        }
-        Ok(NodeReader {
-            path: path.to_path_buf(),
-            rows: reader.into_deserialize(),
-            count: 0,
-            previous_s: f64::NEG_INFINITY,
-            done: false,
-        })
-    }
-}
-
-impl Iterator for NodeReader {
-    type Item = Result<NodeRecord, Error>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
-            return None;
-        }
-        let path = self.path.as_path();
-        let result = match self.rows.next() {
-            None if self.count == 0 => {
-                Err(
-                    InputError::new(path, 0, 0, "a node file with no nodes: nothing to plot")
-                        .into(),
-                )
-            }
-            None => {
-                self.done = true;
-                return None;
-            }
-            Some(Err(e)) => Err(csv_error(path, e)),
-            Some(Ok(record)) => {
-                let line = self.count + 2;
-                if !record.s.is_finite() || record.s <= self.previous_s {
-                    Err(InputError::new(
-                        path,
-                        line,
-                        1,
-                        format!(
-                            "s = {} does not follow s = {}: node files are ordered by s",
-                            record.s, self.previous_s
-                        ),
-                    )
-                    .into())
-                } else {
-                    self.previous_s = record.s;
-                    self.count += 1;
-                    Ok(record)
-                }
-            }
-        };
-        // The first error ends the file: nothing after it is read.
-        self.done = result.is_err();
-        Some(result)
-    }
-}
-
-/// The rows of a joints report (SPEC section 4), one at a time, as far as a
-/// plot needs them: the joint index, s, the left kind and the left-hand
-/// limits (`<q>_left`; the right-hand and jump columns are not read).
-///
-/// Columns are found by name; a quantity without a `<q>_left` column is
-/// treated as absent, as in [`crate::diff::read::read_report`].
-struct ReportReader {
-    path: PathBuf,
-    reader: csv::Reader<std::io::BufReader<std::fs::File>>,
-    record: csv::StringRecord,
-    /// Columns of `joint`, `s` and `left_kind`.
-    keys: [usize; 3],
-    /// Column of each quantity's left-hand limit.
-    left: [Option<usize>; QUANTITIES.len()],
+/// The rows of a joints report matched to joints in increasing s.
+struct ReportRows {
+    reader: JointsReader<std::io::BufReader<std::fs::File>>,
     /// The next row, read but not yet matched to a joint.
     pending: Option<JointRow>,
-    previous_s: f64,
 }
 
-impl ReportReader {
-    /// Opens a joints report and finds its columns.
-    fn open(path: &Path) -> Result<ReportReader, Error> {
-        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(std::io::BufReader::new(file));
-        let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
-        let column = |name: &str| {
-            header
-                .iter()
-                .position(|h| h.trim_start_matches('\u{feff}') == name)
-        };
-        let mut keys = [0; 3];
-        for (key, name) in keys.iter_mut().zip(["joint", "s", "left_kind"]) {
-            *key = column(name).ok_or_else(|| {
-                Error::from(InputError::new(
-                    path,
-                    1,
-                    header.len() as u64 + 1,
-                    format!("missing column `{name}`: expected a joints report written by `build`"),
-                ))
-            })?;
-        }
-        let mut left = [None; QUANTITIES.len()];
-        for (col, q) in left.iter_mut().zip(&QUANTITIES) {
-            *col = column(&format!("{}_left", q.name));
-        }
-        Ok(ReportReader {
-            path: path.to_path_buf(),
-            reader,
-            record: csv::StringRecord::new(),
-            keys,
-            left,
+impl ReportRows {
+    fn open(path: &Path) -> Result<ReportRows, Error> {
+        Ok(ReportRows {
+            reader: JointsReader::open(path)?,
             pending: None,
-            previous_s: f64::NEG_INFINITY,
         })
     }
 
@@ -507,7 +391,7 @@ impl ReportReader {
         loop {
             let row = match self.pending.take() {
                 Some(row) => row,
-                None => match self.next_row()? {
+                None => match self.reader.next_row()? {
                     Some(row) => row,
                     None => return Ok(None),
                 },
@@ -522,110 +406,6 @@ impl ReportReader {
             }
         }
     }
-
-    /// The next row, checked: numbers finite, kinds known, s increasing.
-    fn next_row(&mut self) -> Result<Option<JointRow>, Error> {
-        let path = self.path.as_path();
-        if !self
-            .reader
-            .read_record(&mut self.record)
-            .map_err(|e| csv_error(path, e))?
-        {
-            return Ok(None);
-        }
-        let line = self.record.position().map_or(0, |p| p.line());
-        let record = &self.record;
-        let at = |col: usize, message: String| -> Error {
-            InputError::new(path, line, col as u64 + 1, message).into()
-        };
-        let field = |col: usize| record.get(col).unwrap_or("");
-        let [c_joint, c_s, c_kind] = self.keys;
-        let index = field(c_joint)
-            .parse::<usize>()
-            .ok()
-            .filter(|&i| i >= 1)
-            .ok_or_else(|| {
-                at(
-                    c_joint,
-                    format!(
-                        "joint: `{}` is not a joint index: expected a whole number ≥ 1",
-                        field(c_joint)
-                    ),
-                )
-            })?;
-        let s = parse_number(field(c_s)).map_err(|m| at(c_s, format!("s: {m}")))?;
-        if s <= self.previous_s {
-            return Err(at(
-                c_s,
-                format!(
-                    "s = {s} does not follow s = {}: joints must be in increasing s",
-                    self.previous_s
-                ),
-            ));
-        }
-        self.previous_s = s;
-        let left_kind = SegmentKind::from_name(field(c_kind)).ok_or_else(|| {
-            at(
-                c_kind,
-                format!(
-                    "left_kind: `{}` is not a segment kind: expected tangent, spiral or curve",
-                    field(c_kind)
-                ),
-            )
-        })?;
-        let mut values = [[None; 3]; QUANTITIES.len()];
-        for ((value, col), q) in values.iter_mut().zip(self.left).zip(&QUANTITIES) {
-            let Some(col) = col else { continue };
-            let text = field(col);
-            if text.is_empty() {
-                continue; // an empty field is an undefined value (SPEC section 4)
-            }
-            let v = parse_number(text).map_err(|m| {
-                at(
-                    col,
-                    format!(
-                        "{}_left: {m}: expected a number, or an empty field for undefined",
-                        q.name
-                    ),
-                )
-            })?;
-            value[0] = Some(v);
-        }
-        Ok(Some(JointRow {
-            index,
-            s,
-            left_kind,
-            // Not read: only the left-hand limits close a run.
-            right_kind: left_kind,
-            values,
-        }))
-    }
-}
-
-/// A csv crate error as an input error at its line and field.
-fn csv_error(path: &Path, e: csv::Error) -> Error {
-    if let csv::ErrorKind::Io(_) = e.kind() {
-        let csv::ErrorKind::Io(io) = e.into_kind() else {
-            unreachable!("checked above")
-        };
-        return Error::io(path, io);
-    }
-    let line = e.position().map_or(0, |p| p.line());
-    let column = match e.kind() {
-        csv::ErrorKind::Deserialize { err, .. } => err.field().map_or(0, |f| f + 1),
-        _ => 0,
-    };
-    let message = match e.kind() {
-        csv::ErrorKind::Deserialize { err, .. } => {
-            let field = err
-                .field()
-                .and_then(|f| NODE_HEADER.split(',').nth(f as usize))
-                .unwrap_or("?");
-            format!("{field}: {}", err.kind())
-        }
-        _ => e.to_string(),
-    };
-    InputError::new(path, line, column, message).into()
 }
 
 #[cfg(test)]

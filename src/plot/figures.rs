@@ -6,7 +6,8 @@
 //! Frenet torsion beside the linear one), the figure gives each its own panel
 //! or adds a panel with the small one on its own scale, so none is a flat line.
 
-use crate::output::mcap::records::NodeRecord;
+use crate::columns::{Col, NodeRow};
+use crate::geometry::quantities::{self, Angle};
 
 /// One figure `trackprep plot` draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -207,11 +208,11 @@ pub struct Series {
     /// Drawn dashed (the linearly interpolated bank angle's quantities).
     pub dashed: bool,
     /// The value at a node; `None` where undefined (the line breaks there).
-    pub value: fn(&NodeRecord) -> Option<f64>,
+    pub value: fn(&NodeRow) -> Option<f64>,
 }
 
 impl Series {
-    fn solid(label: &'static str, color: usize, value: fn(&NodeRecord) -> Option<f64>) -> Series {
+    fn solid(label: &'static str, color: usize, value: fn(&NodeRow) -> Option<f64>) -> Series {
         Series {
             label,
             color,
@@ -220,7 +221,7 @@ impl Series {
         }
     }
 
-    fn dashed(label: &'static str, color: usize, value: fn(&NodeRecord) -> Option<f64>) -> Series {
+    fn dashed(label: &'static str, color: usize, value: fn(&NodeRow) -> Option<f64>) -> Series {
         Series {
             label,
             color,
@@ -231,93 +232,108 @@ impl Series {
 }
 
 /// ψ [rad].
-pub fn psi(r: &NodeRecord) -> Option<f64> {
-    Some(r.psi)
+pub fn psi(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::Psi)
 }
 
 /// θ [rad].
-pub fn theta(r: &NodeRecord) -> Option<f64> {
-    Some(r.theta)
+pub fn theta(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::Theta)
 }
 
 /// Frenet bank angle φ [rad] (P1-9).
-pub fn phi_frenet(r: &NodeRecord) -> Option<f64> {
-    Some(r.phi_frenet)
+pub fn phi_frenet(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::PhiFrenet)
 }
 
-/// Linearly interpolated track bank angle φ_t [rad].
-pub fn phi_linear(r: &NodeRecord) -> Option<f64> {
-    Some(r.phi_linear)
+/// Track bank angle φ_t [rad].
+pub fn phi_linear(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::PhiLinear)
 }
 
 /// Horizontal curvature C_H [1/m].
-pub fn c_h(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_h)
+pub fn c_h(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::CH)
 }
 
 /// Vertical curvature C_V [1/m].
-pub fn c_v(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_v)
-}
-
-/// ψ′ = C_H cos θ [rad/m] (SPEC section 2).
-pub fn psi_prime(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_h * r.theta.cos())
-}
-
-/// θ′ = C_V [rad/m].
-pub fn theta_prime(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_v)
-}
-
-/// φ′ of the Frenet bank angle [rad/m], from τ = ψ′ sin θ − φ′ (P1-4): φ′ = ψ′ sin θ − τ.
-pub fn phi_frenet_prime(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_h * r.theta.cos() * r.theta.sin() - r.tau_frenet)
-}
-
-/// φ_t′, the slope of the linearly interpolated bank angle [rad/m]: ψ′ sin θ − τ_lin.
-pub fn phi_linear_prime(r: &NodeRecord) -> Option<f64> {
-    Some(r.c_h * r.theta.cos() * r.theta.sin() - r.tau_linear)
+pub fn c_v(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::CV)
 }
 
 /// Torsion τ from the Frenet bank angle [1/m].
-pub fn tau_frenet(r: &NodeRecord) -> Option<f64> {
-    Some(r.tau_frenet)
+pub fn tau_frenet(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::TauFrenet)
 }
 
-/// Torsion τ_lin from the linearly interpolated bank angle [1/m].
-pub fn tau_linear(r: &NodeRecord) -> Option<f64> {
-    Some(r.tau_linear)
+/// Torsion τ_lin from the track bank angle [1/m].
+pub fn tau_linear(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::TauLinear)
 }
 
 /// Signed Frenet balance speed [m/s] (P1-7).
-pub fn v_frenet(r: &NodeRecord) -> Option<f64> {
-    r.balance_speed_frenet
+pub fn v_frenet(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::BalanceSpeedFrenet)
 }
 
-/// Signed balance speed with the linearly interpolated bank angle [m/s].
-pub fn v_linear(r: &NodeRecord) -> Option<f64> {
-    r.balance_speed_linear
+/// Signed balance speed with the track bank angle [m/s].
+pub fn v_linear(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::BalanceSpeedLinear)
 }
 
 /// Practical track balance speed √(g tan φ_t / C_H) [m/s].
-pub fn v_track(r: &NodeRecord) -> Option<f64> {
-    r.balance_speed_track
+pub fn v_track(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::BalanceSpeedTrack)
 }
 
 /// z component of the Frenet normal [–].
-pub fn n_z(r: &NodeRecord) -> Option<f64> {
-    Some(r.n_z)
+pub fn n_z(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::NZ)
 }
 
-/// z component of the normal with the linear bank angle, −cos θ sin φ_t [–].
-pub fn n_z_linear(r: &NodeRecord) -> Option<f64> {
-    Some(r.n_z_linear)
+/// z component of the normal with the track bank angle, −cos θ sin φ_t [–].
+pub fn n_z_linear(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::NZLinear)
 }
 
 /// Centerline height z [m].
-pub fn z(r: &NodeRecord) -> Option<f64> {
-    Some(r.z)
+pub fn z(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::Z)
+}
+
+/// ψ′ = C_H cos θ [rad/m] (SPEC section 2).
+pub fn psi_prime(r: &NodeRow) -> Option<f64> {
+    Some(quantities::heading_rate(
+        r.at(Col::CH),
+        &Angle::new(r.at(Col::Theta)),
+    ))
+}
+
+/// θ′ = C_V [rad/m].
+pub fn theta_prime(r: &NodeRow) -> Option<f64> {
+    r.opt(Col::CV)
+}
+
+/// φ′ of the Frenet bank angle [rad/m], from the torsion (P1-4).
+pub fn phi_frenet_prime(r: &NodeRow) -> Option<f64> {
+    let theta = Angle::new(r.at(Col::Theta));
+    let psi_rate = quantities::heading_rate(r.at(Col::CH), &theta);
+    Some(quantities::bank_rate_from_torsion(
+        psi_rate,
+        &theta,
+        r.at(Col::TauFrenet),
+    ))
+}
+
+/// φ_t′, the slope of the track bank angle [rad/m], from the torsion τ_lin.
+pub fn phi_linear_prime(r: &NodeRow) -> Option<f64> {
+    let theta = Angle::new(r.at(Col::Theta));
+    let psi_rate = quantities::heading_rate(r.at(Col::CH), &theta);
+    Some(quantities::bank_rate_from_torsion(
+        psi_rate,
+        &theta,
+        r.at(Col::TauLinear),
+    ))
 }
 
 #[cfg(test)]

@@ -14,7 +14,7 @@
 //! use trackprep::plot::{render_png, FigureId, PlotData, RenderOptions};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let input = trackprep::input::read_track("data/table1.toml".as_ref(), &Default::default())?;
-//! let track = trackprep::geometry::Track::new(&input);
+//! let track = input.track();
 //! let data = PlotData::from_track(&input.name, &track, input.settings.spacing);
 //! let png = render_png(FigureId::Fig5, &data, &RenderOptions::default())?;
 //! std::fs::write("table1.fig5.png", &png.bytes)?;
@@ -34,7 +34,6 @@ pub use render::{render_png, render_svg, PanelFrame, RenderOptions, Rendered};
 pub use theme::Theme;
 
 use crate::error::Error;
-use crate::geometry::Track;
 use crate::input::{read_track, SettingsOverride};
 use std::path::{Path, PathBuf};
 
@@ -83,7 +82,7 @@ pub fn load(path: &Path, spacing: Option<f64>) -> Result<(PlotData, Option<PathB
                 ..SettingsOverride::default()
             };
             let input = read_track(path, &overrides)?;
-            let track = Track::new(&input);
+            let track = input.track();
             let (name, spacing) = (input.name.clone(), input.settings.spacing);
             // The track holds all it needs: free the table before meshing.
             drop(input);

@@ -15,6 +15,7 @@ use super::data::{PlotData, Run};
 use super::figures::{FigureId, Panel, Series};
 use super::font::{self, FAMILY};
 use super::theme::{Colors, Theme};
+use crate::columns::Col;
 use crate::geometry::SegmentKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -612,7 +613,7 @@ fn defined_chunks(run: &Run, series: &Series) -> Vec<Vec<(f64, f64)>> {
     let mut current = Vec::new();
     for r in &run.samples {
         match (series.value)(r).filter(|v| v.is_finite()) {
-            Some(v) => current.push((r.s, v)),
+            Some(v) => current.push((r.s(), v)),
             None => {
                 if !current.is_empty() {
                     chunks.push(std::mem::take(&mut current));
@@ -743,7 +744,7 @@ fn draw_jumps<DB: DrawingBackend>(
         let left = pair[0]
             .samples
             .last()
-            .filter(|l| data.left_limits && l.s == right.s);
+            .filter(|l| data.left_limits && l.s() == right.s());
         let lv = left.and_then(|l| (series.value)(l));
         let rv = (series.value)(right);
         let jumps = match (lv, rv) {
@@ -757,14 +758,14 @@ fn draw_jumps<DB: DrawingBackend>(
         }
         if let Some(v) = lv {
             chart.draw_series(std::iter::once(Circle::new(
-                (right.s, v),
+                (right.s(), v),
                 m.marker,
                 ShapeStyle::from(color).stroke_width(m.line.max(2)),
             )))?;
         }
         if let Some(v) = rv {
             chart.draw_series(std::iter::once(Circle::new(
-                (right.s, v),
+                (right.s(), v),
                 m.marker,
                 color.filled(),
             )))?;
@@ -945,10 +946,10 @@ fn draw_plan<DB: DrawingBackend>(
         f64::NEG_INFINITY,
     );
     for r in samples() {
-        x0 = x0.min(r.x);
-        x1 = x1.max(r.x);
-        y0 = y0.min(r.y);
-        y1 = y1.max(r.y);
+        x0 = x0.min(r.at(Col::X));
+        x1 = x1.max(r.at(Col::X));
+        y0 = y0.min(r.at(Col::Y));
+        y1 = y1.max(r.at(Col::Y));
     }
     let (x0, x1) = padded(x0, x1);
     let (y0, y1) = padded(y0, y1);
@@ -999,7 +1000,11 @@ fn draw_plan<DB: DrawingBackend>(
         let color = kind_color(colors, run.kind);
         // About four points per pixel column over the whole track, shared by the runs.
         let budget = (4 * pw as usize * run.samples.len()).div_ceil(total);
-        let points: Vec<(f64, f64)> = run.samples.iter().map(|r| (r.x, r.y)).collect();
+        let points: Vec<(f64, f64)> = run
+            .samples
+            .iter()
+            .map(|r| (r.at(Col::X), r.at(Col::Y)))
+            .collect();
         chart.draw_series(LineSeries::new(
             thin_path(points, budget),
             ShapeStyle::from(color).stroke_width(m.line + 1),

@@ -26,8 +26,8 @@
 
 use super::data::{JointMark, Run};
 use super::figures::FigureId;
+use crate::columns::{Col, NodeRow};
 use crate::geometry::SegmentKind;
-use crate::output::mcap::records::NodeRecord;
 
 /// Most node records kept over all runs (left-hand limits included), about
 /// 15 MB: a smooth track keeps about 2 per bucket, so 16,000 to 32,000
@@ -49,7 +49,7 @@ const FIRST_RECORD_BUCKETS: f64 = 16_384.0;
 const PENDING: usize = 4096;
 
 /// A plotted quantity of a record, `None` where undefined.
-type Quantity = fn(&NodeRecord) -> Option<f64>;
+type Quantity = fn(&NodeRow) -> Option<f64>;
 
 /// The s covered by the segments of a run, and where its bucket reduction stands.
 #[derive(Debug, Clone, Copy)]
@@ -99,9 +99,9 @@ pub struct Thinner {
     quantities: Vec<Quantity>,
     scratch: Vec<bool>,
     /// Records of the last run not yet moved into it (at most [`PENDING`]).
-    pending: Vec<NodeRecord>,
+    pending: Vec<NodeRow>,
     /// Room to reduce the pending records in.
-    buffer: Vec<NodeRecord>,
+    buffer: Vec<NodeRow>,
 }
 
 impl Default for Thinner {
@@ -113,7 +113,7 @@ impl Default for Thinner {
 impl Thinner {
     /// An empty collection.
     pub fn new() -> Thinner {
-        let mut quantities: Vec<Quantity> = vec![|r| Some(r.x), |r| Some(r.y)];
+        let mut quantities: Vec<Quantity> = vec![|r| Some(r.at(Col::X)), |r| Some(r.at(Col::Y))];
         // Every series of every figure: whatever a figure draws keeps its extremes.
         for figure in FigureId::ALL {
             for panel in figure.panels() {
@@ -152,14 +152,14 @@ impl Thinner {
     }
 
     /// Appends a record: to the last run if it has the same segment, else to a new run.
-    pub fn push(&mut self, record: NodeRecord) {
+    pub fn push(&mut self, record: NodeRow) {
         if self.runs.is_empty() {
-            self.first_s = record.s;
+            self.first_s = record.s();
             for grid in [&mut self.records, &mut self.merge, &mut self.joints] {
-                grid.origin = record.s;
+                grid.origin = record.s();
             }
         }
-        self.last_s = self.last_s.max(record.s);
+        self.last_s = self.last_s.max(record.s());
         if self
             .runs
             .last()
@@ -174,7 +174,7 @@ impl Thinner {
             });
             self.states.push(RunState {
                 closed: [0.0; 3],
-                last_start: record.s,
+                last_start: record.s(),
                 last_kind: record.kind,
                 clean: 0,
             });
@@ -332,7 +332,7 @@ impl Thinner {
         let states: Vec<RunState> = self.states.drain(from..).collect();
         let mut rest = runs.into_iter().zip(states);
         while let Some((mut run, mut state)) = rest.next() {
-            let start = run.samples[0].s;
+            let start = run.samples[0].s();
             let mut merged = false;
             while last_s(&run) - start < self.merge.width {
                 let Some((next, next_state)) = rest.next() else {
@@ -397,7 +397,7 @@ fn first_width(range: f64, buckets: usize) -> f64 {
 }
 
 fn last_s(run: &Run) -> f64 {
-    run.samples.last().map_or(f64::NEG_INFINITY, |r| r.s)
+    run.samples.last().map_or(f64::NEG_INFINITY, |r| r.s())
 }
 
 fn kind_index(kind: SegmentKind) -> usize {
@@ -426,13 +426,13 @@ fn main_kind(run: &Run, state: &RunState) -> SegmentKind {
 }
 
 /// Index of the first sample in the bucket of sample `clean − 1` (0 if `clean` is 0).
-fn bucket_start(samples: &[NodeRecord], clean: usize, grid: &Grid) -> usize {
+fn bucket_start(samples: &[NodeRow], clean: usize, grid: &Grid) -> usize {
     let Some(last) = clean.checked_sub(1) else {
         return 0;
     };
-    let key = grid.bucket(samples[last].s);
+    let key = grid.bucket(samples[last].s());
     let mut start = last;
-    while start > 0 && grid.bucket(samples[start - 1].s) == key {
+    while start > 0 && grid.bucket(samples[start - 1].s()) == key {
         start -= 1;
     }
     start
@@ -441,7 +441,7 @@ fn bucket_start(samples: &[NodeRecord], clean: usize, grid: &Grid) -> usize {
 /// Reduces `samples[start..]` (one run, in order) to what each bucket keeps,
 /// in place: what is kept is never more than what was there.
 fn reduce(
-    samples: &mut Vec<NodeRecord>,
+    samples: &mut Vec<NodeRow>,
     start: usize,
     grid: &Grid,
     quantities: &[Quantity],
@@ -451,10 +451,10 @@ fn reduce(
     let mut write = start;
     let mut i = start;
     while i < n {
-        let key = grid.bucket(samples[i].s);
+        let key = grid.bucket(samples[i].s());
         let end = samples[i..]
             .iter()
-            .position(|r| grid.bucket(r.s) != key)
+            .position(|r| grid.bucket(r.s()) != key)
             .map_or(n, |k| i + k);
         select(&samples[i..end], quantities, keep);
         for j in i..end {
@@ -470,7 +470,7 @@ fn reduce(
 
 /// Marks in `keep` the first and last records of a bucket and those with the
 /// lowest and highest finite value of each quantity.
-fn select(bucket: &[NodeRecord], quantities: &[Quantity], keep: &mut Vec<bool>) {
+fn select(bucket: &[NodeRow], quantities: &[Quantity], keep: &mut Vec<bool>) {
     keep.clear();
     keep.resize(bucket.len(), bucket.len() <= 2);
     if bucket.len() <= 2 {
@@ -502,35 +502,24 @@ fn select(bucket: &[NodeRecord], quantities: &[Quantity], keep: &mut Vec<bool>) 
 mod tests {
     use super::*;
 
-    fn record(s: f64, segment: usize, phi: f64) -> NodeRecord {
-        NodeRecord {
-            s,
-            x: s,
-            y: 0.0,
-            z: 0.0,
-            psi: 0.0,
-            theta: 0.0,
-            phi_frenet: phi,
-            phi_linear: 0.0,
-            c_h: 0.0,
-            c_v: 0.0,
-            kappa: 0.0,
-            tau_frenet: 0.0,
-            tau_linear: 0.0,
-            n_x: 0.0,
-            n_y: 0.0,
-            n_z: 0.0,
-            n_z_linear: 0.0,
-            balance_speed_frenet: None,
-            balance_speed_linear: None,
-            balance_speed_track: None,
-            q_w: 1.0,
-            q_x: 0.0,
-            q_y: 0.0,
-            q_z: 0.0,
+    fn record(s: f64, segment: usize, phi: f64) -> NodeRow {
+        let mut r = NodeRow {
+            values: [0.0; crate::columns::NUMBER_COLUMNS],
             segment,
             kind: SegmentKind::Tangent,
+        };
+        r.set(Col::S, s);
+        r.set(Col::X, s);
+        r.set(Col::PhiFrenet, phi);
+        r.set(Col::QW, 1.0);
+        for c in [
+            Col::BalanceSpeedFrenet,
+            Col::BalanceSpeedLinear,
+            Col::BalanceSpeedTrack,
+        ] {
+            r.set(c, f64::NAN);
         }
+        r
     }
 
     #[test]
@@ -556,10 +545,10 @@ mod tests {
         assert_eq!(runs.len(), 1);
         let samples = &runs[0].samples;
         assert!(samples.len() <= MAX_RECORDS, "{}", samples.len());
-        assert_eq!(samples[0].s, 0.0);
-        assert_eq!(samples.last().unwrap().s, (n - 1) as f64 * 1e-3);
-        assert!(samples.iter().any(|r| r.phi_frenet == 1.0));
-        assert!(samples.windows(2).all(|w| w[0].s < w[1].s));
+        assert_eq!(samples[0].s(), 0.0);
+        assert_eq!(samples.last().unwrap().s(), (n - 1) as f64 * 1e-3);
+        assert!(samples.iter().any(|r| r.at(Col::PhiFrenet) == 1.0));
+        assert!(samples.windows(2).all(|w| w[0].s() < w[1].s()));
     }
 
     #[test]
@@ -589,9 +578,11 @@ mod tests {
         let kept: usize = runs.iter().map(|r| r.samples.len()).sum();
         assert!(kept <= MAX_RECORDS, "{kept}");
         // Runs still follow each other in s, and the jumps to 1 at their joints survive.
-        assert!(runs.windows(2).all(|w| last_s(&w[0]) <= w[1].samples[0].s));
+        assert!(runs
+            .windows(2)
+            .all(|w| last_s(&w[0]) <= w[1].samples[0].s()));
         assert!(runs[..runs.len() - 1]
             .iter()
-            .all(|r| r.samples.iter().any(|n| n.phi_frenet == 1.0)));
+            .all(|r| r.samples.iter().any(|n| n.at(Col::PhiFrenet) == 1.0)));
     }
 }

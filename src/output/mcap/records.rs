@@ -1,106 +1,11 @@
-//! Node and joint records as JSON, and their JSON Schemas.
+//! Joint records as JSON, and the JSON Schemas of node and joint records.
+//! A node record is a [`crate::columns::NodeRow`] serialized with the
+//! node columns' names; its schema is derived from the same table.
 
-use crate::geometry::{SegmentKind, State};
-use crate::mesh::Node;
-use crate::output::columns::NODE_COLUMNS;
+use crate::columns::{ColumnType, NODE_COLUMNS};
+use crate::geometry::{Changed, SegmentKind};
 use crate::report::{JointRow, QUANTITIES, SIDES};
-use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
-
-/// One node as a JSON message: the columns of nodes.csv, `null` where undefined.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct NodeRecord {
-    pub s: f64,
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
-    pub psi: f64,
-    pub theta: f64,
-    pub phi_frenet: f64,
-    pub phi_linear: f64,
-    pub c_h: f64,
-    pub c_v: f64,
-    pub kappa: f64,
-    pub tau_frenet: f64,
-    pub tau_linear: f64,
-    pub n_x: f64,
-    pub n_y: f64,
-    pub n_z: f64,
-    pub n_z_linear: f64,
-    pub balance_speed_frenet: Option<f64>,
-    pub balance_speed_linear: Option<f64>,
-    pub balance_speed_track: Option<f64>,
-    pub q_w: f64,
-    pub q_x: f64,
-    pub q_y: f64,
-    pub q_z: f64,
-    pub segment: usize,
-    pub kind: SegmentKind,
-}
-
-impl From<&Node> for NodeRecord {
-    fn from(node: &Node) -> Self {
-        let st = &node.state;
-        NodeRecord {
-            s: st.s,
-            x: node.position[0],
-            y: node.position[1],
-            z: node.position[2],
-            psi: st.psi,
-            theta: st.theta,
-            phi_frenet: st.phi_frenet,
-            phi_linear: st.phi_linear,
-            c_h: st.c_h,
-            c_v: st.c_v,
-            kappa: st.kappa,
-            tau_frenet: st.tau_frenet,
-            tau_linear: st.tau_linear,
-            n_x: st.normal[0],
-            n_y: st.normal[1],
-            n_z: st.normal[2],
-            n_z_linear: st.n_z_linear,
-            balance_speed_frenet: st.balance_speed_frenet,
-            balance_speed_linear: st.balance_speed_linear,
-            balance_speed_track: st.balance_speed_track,
-            q_w: st.quaternion[0],
-            q_x: st.quaternion[1],
-            q_y: st.quaternion[2],
-            q_z: st.quaternion[3],
-            segment: node.segment,
-            kind: node.kind,
-        }
-    }
-}
-
-impl From<&NodeRecord> for Node {
-    fn from(r: &NodeRecord) -> Self {
-        Node {
-            position: [r.x, r.y, r.z],
-            state: State {
-                s: r.s,
-                psi: r.psi,
-                theta: r.theta,
-                phi_frenet: r.phi_frenet,
-                phi_linear: r.phi_linear,
-                c_h: r.c_h,
-                c_v: r.c_v,
-                kappa: r.kappa,
-                tau_frenet: r.tau_frenet,
-                tau_linear: r.tau_linear,
-                normal: [r.n_x, r.n_y, r.n_z],
-                n_z_linear: r.n_z_linear,
-                balance_speed_frenet: r.balance_speed_frenet,
-                balance_speed_linear: r.balance_speed_linear,
-                balance_speed_track: r.balance_speed_track,
-                quaternion: [r.q_w, r.q_x, r.q_y, r.q_z],
-            },
-            segment: r.segment,
-            kind: r.kind,
-        }
-    }
-}
 
 /// A joint as a JSON object with the columns of joints.csv, in their order.
 pub fn joint_to_json(row: &JointRow) -> Value {
@@ -114,10 +19,13 @@ pub fn joint_to_json(row: &JointRow) -> Value {
             m.insert(format!("{}_{side}", q.name), json!(v));
         }
     }
+    m.insert("station".into(), json!(row.station));
+    m.insert("changed".into(), json!(row.changed.map(|c| c.name())));
     Value::Object(m)
 }
 
 /// A joint from its JSON object; `Err` names the missing or malformed field.
+/// Records without `station` or `changed` (older files) read as `None` there.
 pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
     let m = value
         .as_object()
@@ -126,8 +34,8 @@ pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
         m.get(name)
             .ok_or_else(|| format!("joint record without `{name}`"))
     };
-    let number = |name: &str| -> Result<Option<f64>, String> {
-        match field(name)? {
+    let number = |v: &Value, name: &str| -> Result<Option<f64>, String> {
+        match v {
             Value::Null => Ok(None),
             v => v
                 .as_f64()
@@ -139,37 +47,53 @@ pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
         serde_json::from_value(field(name)?.clone()).map_err(|e| format!("`{name}`: {e}"))
     };
     let index = field("joint")?.as_u64().ok_or("`joint` is not an index")? as usize;
-    let at = number("s")?.ok_or("`s` is null")?;
+    let at = number(field("s")?, "s")?.ok_or("`s` is null")?;
     let (left_kind, right_kind) = (kind("left_kind")?, kind("right_kind")?);
     let mut values = [[None; 3]; QUANTITIES.len()];
     for (q, v) in QUANTITIES.iter().zip(values.iter_mut()) {
         for (side, slot) in SIDES.iter().zip(v.iter_mut()) {
-            *slot = number(&format!("{}_{side}", q.name))?;
+            let name = format!("{}_{side}", q.name);
+            *slot = number(field(&name)?, &name)?;
         }
     }
+    let station = match m.get("station") {
+        Some(v) => number(v, "station")?,
+        None => None,
+    };
+    let changed = match m.get("changed") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(s)) => {
+            Some(Changed::from_name(s).ok_or("`changed` is not horizontal, vertical and/or cant")?)
+        }
+        Some(_) => return Err("`changed` is not a string".into()),
+    };
     Ok(JointRow {
         index,
         s: at,
         left_kind,
         right_kind,
         values,
+        station,
+        changed,
     })
 }
 
-/// JSON Schema of `trackprep.Node`.
+/// JSON Schema of `trackprep.Node`, from the node columns.
 pub fn node_schema() -> Value {
     let mut props = Map::new();
     for c in &NODE_COLUMNS {
         let description = format!("{} [{}]", c.description, c.unit);
-        let schema = match c.name {
-            "segment" => json!({"type": "integer", "minimum": 0, "description": description}),
-            "kind" => {
+        let schema = match c.kind {
+            ColumnType::Segment => {
+                json!({"type": "integer", "minimum": 0, "description": description})
+            }
+            ColumnType::Kind => {
                 json!({"type": "string", "enum": ["tangent", "spiral", "curve"], "description": description})
             }
-            n if n.starts_with("balance_speed") => {
+            ColumnType::Optional => {
                 json!({"type": ["number", "null"], "description": description})
             }
-            _ => json!({"type": "number", "description": description}),
+            ColumnType::Number => json!({"type": "number", "description": description}),
         };
         props.insert(c.name.into(), schema);
     }
@@ -183,10 +107,10 @@ pub fn node_schema() -> Value {
     })
 }
 
-/// JSON Schema of `trackprep.Joint`.
+/// JSON Schema of `trackprep.Joint`, from the report's quantities.
 pub fn joint_schema() -> Value {
     let mut props = Map::new();
-    props.insert("joint".into(), json!({"type": "integer", "minimum": 1, "description": "index of the joint's point in the table"}));
+    props.insert("joint".into(), json!({"type": "integer", "minimum": 1, "description": "index of the joint's point in the merged list of breakpoints"}));
     props.insert(
         "s".into(),
         json!({"type": "number", "description": "arc length [m]"}),
@@ -211,10 +135,20 @@ pub fn joint_schema() -> Value {
                 "left" => "left-hand limit",
                 _ => "right-hand limit",
             };
-            props.insert(name.clone(), json!({"type": ["number", "null"], "description": format!("{} {what}; null where undefined", q.name)}));
+            props.insert(name.clone(), json!({"type": ["number", "null"], "description": format!("{} [{}], {what}; null where undefined", q.description, q.unit)}));
             required.push(name);
         }
     }
+    props.insert(
+        "station".into(),
+        json!({"type": ["number", "null"], "description": "station of the joint [m]"}),
+    );
+    props.insert(
+        "changed".into(),
+        json!({"type": ["string", "null"], "description": "which layouts change at the joint: horizontal, vertical, cant, joined by +"}),
+    );
+    required.push("station".into());
+    required.push("changed".into());
     json!({
         "title": "trackprep.Joint",
         "description": "A joint of the discontinuity report (trackprep joints.csv columns, SI units)",
@@ -232,8 +166,11 @@ mod tests {
     #[test]
     fn node_schema_lists_every_column() {
         let schema = node_schema();
-        assert_eq!(schema["properties"].as_object().unwrap().len(), 26);
-        assert_eq!(schema["required"].as_array().unwrap().len(), 26);
+        assert_eq!(
+            schema["properties"].as_object().unwrap().len(),
+            NODE_COLUMNS.len()
+        );
+        assert_eq!(schema["required"].as_array().unwrap().len(), 27);
     }
 
     #[test]
@@ -250,9 +187,18 @@ mod tests {
             left_kind: SegmentKind::Tangent,
             right_kind: SegmentKind::Spiral,
             values,
+            station: Some(30.48),
+            changed: Some(Changed {
+                horizontal: true,
+                ..Changed::default()
+            }),
         };
         let text = serde_json::to_string(&joint_to_json(&row)).unwrap();
         assert!(text.starts_with("{\"joint\":1,\"s\":30.48,\"left_kind\":\"tangent\""));
+        assert!(
+            text.ends_with("\"station\":30.48,\"changed\":\"horizontal\"}"),
+            "{text}"
+        );
         let back = joint_from_json(&serde_json::from_str(&text).unwrap()).unwrap();
         assert_eq!(back, row);
         let bad = serde_json::json!({"joint": 1});

@@ -8,7 +8,7 @@
 use super::FRAME_ID;
 use crate::geometry::{quaternion, Track};
 use crate::mesh::Node;
-use crate::output::number::format_f64;
+use crate::number::format_f64;
 use crate::report::JointRow;
 use serde::Serialize;
 
@@ -203,7 +203,7 @@ pub fn scene(track: &Track, joints: &[JointRow], line: &[Node], t0: u64) -> Scen
     let size = (track.length() / 200.0).clamp(0.5, 50.0);
     let mut markers = Entity::new("joints", t0);
     for j in joints {
-        let p: [f64; 3] = track.segments[j.index].position_start.into();
+        let p: [f64; 3] = track.segments()[j.index].position_start.into();
         markers.spheres.push(Sphere {
             pose: Pose::at(p),
             size: [size; 3].into(),

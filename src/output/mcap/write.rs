@@ -1,15 +1,15 @@
 //! Writing a track as MCAP: streamed, chunked, compressed, deterministic.
 
-use super::records::{joint_schema, joint_to_json, node_schema, NodeRecord};
+use super::records::{joint_schema, joint_to_json, node_schema};
 use super::{
     foxglove, log_time, log_time_origin, Compression, FRAMES_TOPIC, FRENET_FRAMES_TOPIC,
     JOINTS_TOPIC, METADATA_NAME, NODES_TOPIC, SCENE_TOPIC,
 };
+use crate::columns::{NodeRow, NODE_COLUMNS};
 use crate::error::Error;
 use crate::input::TrackInput;
 use crate::mesh::{Mesh, Node};
-use crate::output::columns::NODE_COLUMNS;
-use crate::output::number::format_f64;
+use crate::number::format_f64;
 use crate::output::TempWriter;
 use crate::report::JointRow;
 use mcap::records::{MessageHeader, Metadata};
@@ -48,7 +48,7 @@ pub fn run_metadata(input: &TrackInput) -> BTreeMap<String, String> {
         "points_file".into(),
         input.points_path.display().to_string(),
     );
-    m.insert("points".into(), input.points.len().to_string());
+    m.insert("points".into(), input.rows.len().to_string());
     m.insert("spacing_m".into(), format_f64(s.spacing));
     m.insert("cant_base_m".into(), format_f64(s.cant_base));
     m.insert("gravity_m_s2".into(), format_f64(s.gravity));
@@ -61,17 +61,19 @@ pub fn run_metadata(input: &TrackInput) -> BTreeMap<String, String> {
             .join(","),
     );
     m.insert("heading_rad".into(), format_f64(s.heading));
+    m.insert("bank_formula".into(), s.bank_formula.name().into());
     m.insert(
-        "bank_formula".into(),
-        format!("{:?}", s.bank_formula).to_lowercase(),
+        "bank_interpolation".into(),
+        s.bank_interpolation.name().into(),
     );
+    m.insert("stationing".into(), s.stationing.name().into());
     m.insert(
         "log_time".into(),
         "1 s of log time = 1 m of arc length from the log-time origin".into(),
     );
     m.insert(
         "log_time_origin_m".into(),
-        format_f64(log_time_origin(input.points.first().map_or(0.0, |p| p.s))),
+        format_f64(log_time_origin(input.rows.first().map_or(0.0, |p| p.s))),
     );
     m
 }
@@ -191,7 +193,7 @@ pub fn write_mcap(
     })
     .map_err(err)?;
 
-    let origin = log_time_origin(mesh.track().segments.first().map_or(0.0, |s| s.s_start));
+    let origin = log_time_origin(mesh.track().segments().first().map_or(0.0, |s| s.s_start));
     let sample = |indices: Vec<usize>| -> Vec<Node> {
         let mut v = Vec::with_capacity(indices.len());
         for i in indices {
@@ -229,7 +231,7 @@ pub fn write_mcap(
                 let mut text = Vec::with_capacity(nodes.len() * 800);
                 let mut ends = Vec::with_capacity(nodes.len());
                 for node in nodes.iter() {
-                    serde_json::to_writer(&mut text, &NodeRecord::from(node))
+                    serde_json::to_writer(&mut text, &NodeRow::from(node))
                         .expect("a node serializes");
                     ends.push((text.len(), node.state.s));
                 }

@@ -1,0 +1,370 @@
+//! The node file's columns, defined once: name, unit, meaning and where the
+//! value comes from. The CSV header and rows, the MCAP schema and messages,
+//! the plot's series and the docs' tables are all derived from
+//! [`NODE_COLUMNS`]; [`NodeRow`] is a node as files hold it.
+
+use crate::geometry::SegmentKind;
+use crate::mesh::Node;
+
+/// What a column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// A number, always defined.
+    Number,
+    /// A number that may be undefined (an empty CSV field, JSON null).
+    Optional,
+    /// The 0-based segment index.
+    Segment,
+    /// The segment kind: tangent, spiral or curve.
+    Kind,
+}
+
+/// One column of the node file.
+#[derive(Debug, Clone, Copy)]
+pub struct Column {
+    /// Column (and MCAP field) name.
+    pub name: &'static str,
+    /// SI unit, `-` for dimensionless.
+    pub unit: &'static str,
+    /// What it is, with the equation it comes from.
+    pub description: &'static str,
+    /// What it holds.
+    pub kind: ColumnType,
+    /// The value of a node (NaN where undefined); `None` for `segment` and `kind`.
+    pub value: Option<fn(&Node) -> f64>,
+}
+
+/// Defines the numeric columns once: the [`Col`] index names and the table of
+/// [`NODE_COLUMNS`] (name, unit, type, meaning, value of a node), in order.
+macro_rules! node_columns {
+    ($($id:ident: $name:literal, $unit:literal, $kind:ident, $description:literal, $value:expr;)*) => {
+        /// The numeric node columns, in file order: index [`NodeRow::values`] with `Col::X as usize`.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[allow(missing_docs)]
+        pub enum Col {
+            $($id),*
+        }
+
+        /// Number of numeric columns (all but `segment` and `kind`), which come first.
+        pub const NUMBER_COLUMNS: usize = [$(Col::$id),*].len();
+
+        /// The node columns in SPEC section 4 order.
+        pub const NODE_COLUMNS: [Column; NUMBER_COLUMNS + 2] = [
+            $(Column {
+                name: $name,
+                unit: $unit,
+                description: $description,
+                kind: ColumnType::$kind,
+                value: Some($value),
+            },)*
+            Column {
+                name: "segment",
+                unit: "-",
+                description: "0-based segment index",
+                kind: ColumnType::Segment,
+                value: None,
+            },
+            Column {
+                name: "kind",
+                unit: "-",
+                description: "segment kind: tangent, spiral or curve",
+                kind: ColumnType::Kind,
+                value: None,
+            },
+        ];
+    };
+}
+
+node_columns! {
+    S: "s", "m", Number, "arc length", |n| n.state.s;
+    Station: "station", "m", Number, "station in the input's stationing (= s for arc stationing)", |n| n.state.station;
+    X: "x", "m", Number, "centerline position x, r = r0 + ∫t ds (P1-8)", |n| n.position[0];
+    Y: "y", "m", Number, "centerline position y", |n| n.position[1];
+    Z: "z", "m", Number, "centerline position z", |n| n.position[2];
+    Psi: "psi", "rad", Number, "horizontal-curvature angle ψ, ψ' = C_H cosθ (continuous)", |n| n.state.psi;
+    Theta: "theta", "rad", Number, "vertical-development angle θ, θ' = C_V", |n| n.state.theta;
+    PhiFrenet: "phi_frenet", "rad", Number, "Frenet bank angle atan(−C_V/(C_H cos²θ)) (P1-9)", |n| n.state.phi_frenet;
+    PhiLinear: "phi_linear", "rad", Number, "track bank angle φ_t from asin(e/B), interpolated by the cant shape", |n| n.state.phi_linear;
+    CH: "c_h", "1/m", Number, "horizontal curvature C_H", |n| n.state.c_h;
+    CV: "c_v", "1/m", Number, "vertical curvature C_V", |n| n.state.c_v;
+    Kappa: "kappa", "1/m", Number, "signed curvature C_H cos²θ cosφ − C_V sinφ (P1-4)", |n| n.state.kappa;
+    TauFrenet: "tau_frenet", "1/m", Number, "torsion ψ' sinθ − φ' (P1-4)", |n| n.state.tau_frenet;
+    TauLinear: "tau_linear", "1/m", Number, "torsion ψ' sinθ − φ_t'", |n| n.state.tau_linear;
+    NX: "n_x", "-", Number, "Frenet normal n(ψ, θ, φ_frenet), x (P1-2)", |n| n.state.normal[0];
+    NY: "n_y", "-", Number, "Frenet normal, y", |n| n.state.normal[1];
+    NZ: "n_z", "-", Number, "Frenet normal, z", |n| n.state.normal[2];
+    NZLinear: "n_z_linear", "-", Number, "−cosθ sin φ_t", |n| n.state.n_z_linear;
+    BalanceSpeedFrenet: "balance_speed_frenet", "m/s", Optional, "signed √(g cosθ sinφ/κ) (P1-7); undefined where κ = 0", |n| n.state.balance_speed_frenet.unwrap_or(f64::NAN);
+    BalanceSpeedLinear: "balance_speed_linear", "m/s", Optional, "signed √(g cosθ sin φ_t/κ); undefined where κ = 0", |n| n.state.balance_speed_linear.unwrap_or(f64::NAN);
+    BalanceSpeedTrack: "balance_speed_track", "m/s", Optional, "signed √(g tan φ_t/C_H); undefined where C_H = 0", |n| n.state.balance_speed_track.unwrap_or(f64::NAN);
+    QW: "q_w", "-", Number, "track frame A(ψ, θ, φ_t) quaternion, w ≥ 0", |n| n.state.quaternion[0];
+    QX: "q_x", "-", Number, "track frame quaternion, x", |n| n.state.quaternion[1];
+    QY: "q_y", "-", Number, "track frame quaternion, y", |n| n.state.quaternion[2];
+    QZ: "q_z", "-", Number, "track frame quaternion, z", |n| n.state.quaternion[3];
+}
+
+/// The index in [`NODE_COLUMNS`] of the column called `name`.
+pub fn column_index(name: &str) -> Option<usize> {
+    NODE_COLUMNS.iter().position(|c| c.name == name)
+}
+
+/// The header of nodes.csv: the column names joined by commas.
+pub fn node_header() -> String {
+    NODE_COLUMNS
+        .iter()
+        .map(|c| c.name)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// A node as files hold it: the numeric columns in order (NaN where
+/// undefined), the segment index and the kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeRow {
+    /// The values of the first [`NUMBER_COLUMNS`] columns, NaN where undefined.
+    pub values: [f64; NUMBER_COLUMNS],
+    /// The 0-based segment index.
+    pub segment: usize,
+    /// The segment's kind.
+    pub kind: SegmentKind,
+}
+
+impl From<&Node> for NodeRow {
+    fn from(node: &Node) -> Self {
+        let mut values = [0.0; NUMBER_COLUMNS];
+        for (v, c) in values.iter_mut().zip(&NODE_COLUMNS) {
+            if let Some(value) = c.value {
+                *v = value(node);
+            }
+        }
+        NodeRow {
+            values,
+            segment: node.segment,
+            kind: node.kind,
+        }
+    }
+}
+
+impl NodeRow {
+    /// The value of numeric column `name`, `None` where it is undefined or no such column.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let i = column_index(name)?;
+        self.values.get(i).copied().filter(|v| !v.is_nan())
+    }
+
+    /// Arc length s [m].
+    pub fn s(&self) -> f64 {
+        self.values[Col::S as usize]
+    }
+
+    /// Position [x, y, z] [m].
+    pub fn position(&self) -> [f64; 3] {
+        [
+            self.values[Col::X as usize],
+            self.values[Col::Y as usize],
+            self.values[Col::Z as usize],
+        ]
+    }
+
+    /// The value of numeric column `col`, NaN where undefined.
+    pub fn at(&self, col: Col) -> f64 {
+        self.values[col as usize]
+    }
+
+    /// The value of numeric column `col`, `None` where undefined.
+    pub fn opt(&self, col: Col) -> Option<f64> {
+        Some(self.values[col as usize]).filter(|v| !v.is_nan())
+    }
+
+    /// Sets numeric column `col`.
+    pub fn set(&mut self, col: Col, value: f64) {
+        self.values[col as usize] = value;
+    }
+
+    /// Appends the row as CSV (with its newline): shortest round-trip
+    /// numbers, an empty field where undefined (SPEC section 4).
+    pub fn push_csv(&self, out: &mut Vec<u8>) {
+        for v in self.values {
+            crate::number::push_f64(out, v);
+            out.push(b',');
+        }
+        crate::number::push_usize(out, self.segment);
+        out.push(b',');
+        out.extend_from_slice(self.kind.name().as_bytes());
+        out.push(b'\n');
+    }
+
+    /// A row from the fields of one CSV line in [`NODE_COLUMNS`] order;
+    /// `Err` gives the 0-based field and what is wrong.
+    pub fn from_fields<'a>(
+        fields: impl IntoIterator<Item = &'a str>,
+    ) -> Result<NodeRow, (usize, String)> {
+        let mut row = NodeRow {
+            values: [f64::NAN; NUMBER_COLUMNS],
+            segment: 0,
+            kind: SegmentKind::Tangent,
+        };
+        let mut count = 0;
+        for (i, field) in fields.into_iter().enumerate() {
+            let field = field.trim();
+            let Some(column) = NODE_COLUMNS.get(i) else {
+                return Err((i, format!("more than {} fields", NODE_COLUMNS.len())));
+            };
+            match column.kind {
+                ColumnType::Number | ColumnType::Optional => {
+                    if field.is_empty() && column.kind == ColumnType::Optional {
+                        continue;
+                    }
+                    row.values[i] = crate::input::csv::parse_number(field)
+                        .map_err(|m| (i, format!("{}: {m}", column.name)))?;
+                }
+                ColumnType::Segment => {
+                    row.segment = field.parse().map_err(|_| {
+                        (
+                            i,
+                            format!(
+                                "segment: `{}` is not an index",
+                                crate::error::excerpt(field)
+                            ),
+                        )
+                    })?;
+                }
+                ColumnType::Kind => {
+                    row.kind = SegmentKind::from_name(field).ok_or_else(|| {
+                        (
+                            i,
+                            format!(
+                                "kind: `{}` is not tangent, spiral or curve",
+                                crate::error::excerpt(field)
+                            ),
+                        )
+                    })?;
+                }
+            }
+            count = i + 1;
+        }
+        if count < NODE_COLUMNS.len() {
+            return Err((
+                count,
+                format!("{count} fields, expected {}", NODE_COLUMNS.len()),
+            ));
+        }
+        Ok(row)
+    }
+}
+
+impl serde::Serialize for NodeRow {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(NODE_COLUMNS.len()))?;
+        for (c, v) in NODE_COLUMNS.iter().zip(self.values) {
+            if v.is_nan() {
+                map.serialize_entry(c.name, &())?;
+            } else {
+                map.serialize_entry(c.name, &v)?;
+            }
+        }
+        map.serialize_entry("segment", &self.segment)?;
+        map.serialize_entry("kind", &self.kind)?;
+        map.end()
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for NodeRow {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = NodeRow;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a trackprep node record")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<NodeRow, A::Error> {
+                use serde::de::Error;
+                let mut row = NodeRow {
+                    values: [f64::NAN; NUMBER_COLUMNS],
+                    segment: 0,
+                    kind: SegmentKind::Tangent,
+                };
+                let mut seen = [false; NODE_COLUMNS.len()];
+                while let Some(key) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                    let i = column_index(&key).ok_or_else(|| A::Error::unknown_field(&key, &[]))?;
+                    if seen[i] {
+                        return Err(A::Error::duplicate_field(NODE_COLUMNS[i].name));
+                    }
+                    seen[i] = true;
+                    match NODE_COLUMNS[i].kind {
+                        ColumnType::Number => row.values[i] = map.next_value()?,
+                        ColumnType::Optional => {
+                            row.values[i] = map.next_value::<Option<f64>>()?.unwrap_or(f64::NAN)
+                        }
+                        ColumnType::Segment => row.segment = map.next_value()?,
+                        ColumnType::Kind => row.kind = map.next_value()?,
+                    }
+                }
+                if let Some(i) = seen.iter().position(|s| !s) {
+                    return Err(A::Error::missing_field(NODE_COLUMNS[i].name));
+                }
+                Ok(row)
+            }
+        }
+        deserializer.deserialize_map(Visitor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_header_is_the_spec_header() {
+        assert_eq!(
+            node_header(),
+            "s,station,x,y,z,psi,theta,phi_frenet,phi_linear,c_h,c_v,kappa,tau_frenet,tau_linear,n_x,n_y,n_z,n_z_linear,balance_speed_frenet,balance_speed_linear,balance_speed_track,q_w,q_x,q_y,q_z,segment,kind"
+        );
+        assert!(NODE_COLUMNS[..NUMBER_COLUMNS]
+            .iter()
+            .all(|c| matches!(c.kind, ColumnType::Number | ColumnType::Optional)));
+        assert_eq!(
+            NODE_COLUMNS[Col::BalanceSpeedTrack as usize].name,
+            "balance_speed_track"
+        );
+        assert_eq!(NUMBER_COLUMNS, 25);
+    }
+
+    #[test]
+    fn rows_read_back_from_csv_and_json() {
+        let mut row = NodeRow {
+            values: [0.0; NUMBER_COLUMNS],
+            segment: 3,
+            kind: SegmentKind::Spiral,
+        };
+        for (i, v) in row.values.iter_mut().enumerate() {
+            *v = (i as f64 + 0.5) * 1.1e-3;
+        }
+        row.values[19] = f64::NAN;
+        let mut text = Vec::new();
+        row.push_csv(&mut text);
+        let text = String::from_utf8(text).unwrap();
+        assert!(text.contains(",,"), "{text}");
+        let back = NodeRow::from_fields(text.trim_end().split(',')).unwrap();
+        let json = serde_json::to_string(&row).unwrap();
+        assert!(json.contains("\"balance_speed_linear\":null"), "{json}");
+        let from_json: NodeRow = serde_json::from_str(&json).unwrap();
+        for r in [back, from_json] {
+            assert_eq!((r.segment, r.kind), (3, SegmentKind::Spiral));
+            for i in 0..NUMBER_COLUMNS {
+                assert!(
+                    r.values[i] == row.values[i]
+                        || (r.values[i].is_nan() && row.values[i].is_nan())
+                );
+            }
+        }
+        let e = NodeRow::from_fields(["1", "x"]).unwrap_err();
+        assert_eq!(e.0, 1);
+        let e = serde_json::from_str::<NodeRow>("{\"s\": 1}").unwrap_err();
+        assert!(e.to_string().contains("missing field `station`"), "{e}");
+    }
+}

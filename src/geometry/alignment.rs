@@ -1,0 +1,612 @@
+//! An alignment as geometry sees it: three lists of elements — horizontal
+//! curvature, vertical profile and cant — each covering the track from its
+//! first to its last station without gaps, with breakpoints that need not
+//! coincide (SPEC section 6). Plain values: no files, no line numbers.
+//!
+//! An [`Alignment`] can only be made valid ([`Alignment::new`]), so a
+//! [`super::Track`] built from it needs no further checks.
+
+use super::shape::Shape;
+
+/// How distances along the track are measured (SPEC section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Stationing {
+    /// Stations are the 3D arc length s (segment tables, P1).
+    #[default]
+    Arc,
+    /// Stations are the horizontal distance u, du/ds = cos θ (IFC, LandXML).
+    Horizontal,
+}
+
+impl Stationing {
+    /// The name in settings and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stationing::Arc => "arc",
+            Stationing::Horizontal => "horizontal",
+        }
+    }
+}
+
+/// How the track bank angle follows the cant shape g(ξ) (SPEC section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum BankInterpolation {
+    /// φ_t = φ_t,start + Δφ_t·g(ξ) (P1's independent interpolation).
+    #[default]
+    Angle,
+    /// e = e_start + Δe·g(ξ) and φ_t = asin(e/B) (or atan): the cant itself follows the shape.
+    Cant,
+}
+
+impl BankInterpolation {
+    /// The name in settings and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BankInterpolation::Angle => "angle",
+            BankInterpolation::Cant => "cant",
+        }
+    }
+}
+
+/// How the track bank angle φ_t follows from the cant e and the cant base B.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum BankFormula {
+    /// φ_t = asin(e/B): B is the distance between the rail contact points (SPEC default).
+    #[default]
+    Asin,
+    /// φ_t = atan(e/B): B is the horizontal projection of that distance.
+    Atan,
+}
+
+impl BankFormula {
+    /// The name in settings and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BankFormula::Asin => "asin",
+            BankFormula::Atan => "atan",
+        }
+    }
+
+    /// φ_t of cant `e` over cant base `b`.
+    pub fn bank_angle(self, e: f64, b: f64) -> f64 {
+        match self {
+            BankFormula::Asin => (e / b).asin(),
+            BankFormula::Atan => (e / b).atan(),
+        }
+    }
+
+    /// dφ_t/de at cant `e` over cant base `b`.
+    pub fn bank_angle_per_cant(self, e: f64, b: f64) -> f64 {
+        match self {
+            BankFormula::Asin => 1.0 / (b * b - e * e).sqrt(),
+            BankFormula::Atan => b / (b * b + e * e),
+        }
+    }
+}
+
+/// What the geometry needs besides the elements.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackSettings {
+    /// Cant base B [m].
+    pub cant_base: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+    /// Position of the first station [m].
+    pub origin: [f64; 3],
+    /// Heading ψ0 at the first station [rad], counter-clockwise from +x.
+    pub heading: f64,
+    /// asin or atan for φ_t.
+    pub bank_formula: BankFormula,
+    /// Whether φ_t or the cant follows the cant shape.
+    pub bank_interpolation: BankInterpolation,
+    /// Arc-length or horizontal stations.
+    pub stationing: Stationing,
+}
+
+impl Default for TrackSettings {
+    fn default() -> Self {
+        TrackSettings {
+            cant_base: 1.5,
+            gravity: 9.81,
+            origin: [0.0; 3],
+            heading: 0.0,
+            bank_formula: BankFormula::Asin,
+            bank_interpolation: BankInterpolation::Angle,
+            stationing: Stationing::Arc,
+        }
+    }
+}
+
+/// The law of the horizontal curvature C_H along an element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HorizontalLaw {
+    /// C_H = C_start·(1 − f(ξ)) + C_end·f(ξ) (SPEC section 6); for the
+    /// Viennese shape plus the cant-coupled term, with `h` the height of the
+    /// centre of gravity above the rails [m].
+    Shaped {
+        /// C_H at the start [1/m], > 0 turning left.
+        start: f64,
+        /// C_H at the end [1/m].
+        end: f64,
+        /// The law f.
+        shape: Shape,
+        /// Centre-of-gravity height h [m] of the Viennese bend (0 otherwise).
+        h: f64,
+    },
+    /// The cubic parabola y = x³/(6RL) along the start tangent (IFC CUBIC),
+    /// from a tangent (C_H = 0) at its start; L is the element's length along
+    /// the curve and the station runs along the curve (the variant IfcOpenShell
+    /// evaluates), R the signed radius the parabola is laid out for.
+    Cubic {
+        /// 1/R [1/m], signed like a curvature.
+        end: f64,
+    },
+}
+
+impl HorizontalLaw {
+    /// C_H at the element's start.
+    pub fn start_curvature(&self) -> f64 {
+        match *self {
+            HorizontalLaw::Shaped { start, .. } => start,
+            HorizontalLaw::Cubic { .. } => 0.0,
+        }
+    }
+
+    /// The nominal C_H at the element's end (the curvature the element leads to).
+    pub fn end_curvature(&self) -> f64 {
+        match *self {
+            HorizontalLaw::Shaped { end, .. } => end,
+            HorizontalLaw::Cubic { end } => end,
+        }
+    }
+
+    /// The name of the law, as tables write it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            HorizontalLaw::Shaped { shape, .. } => shape.name(),
+            HorizontalLaw::Cubic { .. } => "cubic",
+        }
+    }
+}
+
+/// The law of the vertical profile along an element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VerticalLaw {
+    /// A circular vertical arc: θ linear in the arc length s (C_V constant),
+    /// a constant gradient where θ is the same at both ends.
+    Arc {
+        /// θ at the start [rad].
+        start: f64,
+        /// θ at the end [rad].
+        end: f64,
+    },
+    /// A parabolic arc: the grade tan θ linear in the horizontal distance u.
+    Parabola {
+        /// tan θ at the start.
+        start: f64,
+        /// tan θ at the end.
+        end: f64,
+    },
+    /// A vertical clothoid: C_V linear in the element's distance (its
+    /// stations), from θ at the start.
+    Clothoid {
+        /// θ at the start [rad].
+        start: f64,
+        /// C_V at the start [1/m].
+        c_v_start: f64,
+        /// C_V at the end [1/m].
+        c_v_end: f64,
+    },
+}
+
+impl VerticalLaw {
+    /// The name of the law, as tables write it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            VerticalLaw::Arc { .. } => "arc",
+            VerticalLaw::Parabola { .. } => "parabola",
+            VerticalLaw::Clothoid { .. } => "clothoid",
+        }
+    }
+}
+
+/// The cant along an element: e = e_start·(1 − g(ξ)) + e_end·g(ξ) (or φ_t so, by the bank interpolation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CantLaw {
+    /// Cant e at the start [m], signed like the curvature it balances.
+    pub start: f64,
+    /// Cant at the end [m].
+    pub end: f64,
+    /// The law g.
+    pub shape: Shape,
+}
+
+/// One element of a list: the stations where it starts and ends, and its law.
+///
+/// Both ends are stored, not a length, so that an element ends exactly where
+/// the next one starts and a law reaches its end value exactly there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Element<L> {
+    /// Station of the start [m].
+    pub start: f64,
+    /// Station of the end [m], > start.
+    pub end: f64,
+    /// The law along it.
+    pub law: L,
+}
+
+impl<L> Element<L> {
+    /// Length in stations [m].
+    pub fn length(&self) -> f64 {
+        self.end - self.start
+    }
+}
+
+/// Which of the three element lists a problem is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// The horizontal curvature.
+    Horizontal,
+    /// The vertical profile.
+    Vertical,
+    /// The cant.
+    Cant,
+}
+
+impl Layout {
+    /// The name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::Horizontal => "horizontal",
+            Layout::Vertical => "vertical",
+            Layout::Cant => "cant",
+        }
+    }
+}
+
+/// Why an alignment is not valid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AlignmentError {
+    /// A list has no element.
+    #[error("the {} layout has no element", .0.name())]
+    Empty(Layout),
+    /// An element's start or length is not finite and positive.
+    #[error("{} element {index}: length {length} m: expected a positive finite length", layout.name())]
+    Length {
+        /// The list.
+        layout: Layout,
+        /// 0-based index in it.
+        index: usize,
+        /// The length found.
+        length: f64,
+    },
+    /// An element does not start where the one before it ends.
+    #[error("{} element {index} starts at {start} m, not at {expected} m where the one before ends", layout.name())]
+    Gap {
+        /// The list.
+        layout: Layout,
+        /// 0-based index in it.
+        index: usize,
+        /// Its start.
+        start: f64,
+        /// The end of the element before.
+        expected: f64,
+    },
+    /// The lists do not cover the same stations.
+    #[error("the {} layout runs from {start} m to {end} m, the horizontal one from {h_start} m to {h_end} m", layout.name())]
+    Extent {
+        /// The list that differs from the horizontal one.
+        layout: Layout,
+        /// Its first station.
+        start: f64,
+        /// Its last station.
+        end: f64,
+        /// The horizontal layout's first station.
+        h_start: f64,
+        /// The horizontal layout's last station.
+        h_end: f64,
+    },
+    /// A value is out of the range the geometry can represent.
+    #[error("{} element {index}: {what}", layout.name())]
+    Value {
+        /// The list.
+        layout: Layout,
+        /// 0-based index in it.
+        index: usize,
+        /// What is wrong.
+        what: String,
+    },
+    /// A setting is out of range.
+    #[error("{0}")]
+    Setting(String),
+}
+
+/// A valid alignment: non-empty, gap-free element lists covering the same
+/// stations, values the geometry can represent.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Alignment {
+    horizontal: Vec<Element<HorizontalLaw>>,
+    vertical: Vec<Element<VerticalLaw>>,
+    cant: Vec<Element<CantLaw>>,
+    settings: TrackSettings,
+}
+
+/// Largest mismatch between element ends and starts treated as contiguous,
+/// relative to the station magnitude (rounding of sums of lengths).
+const CONTIGUITY: f64 = 1e-9;
+
+fn check_list<L>(layout: Layout, list: &[Element<L>]) -> Result<(), AlignmentError> {
+    if list.is_empty() {
+        return Err(AlignmentError::Empty(layout));
+    }
+    for (index, e) in list.iter().enumerate() {
+        if !(e.start.is_finite() && e.end.is_finite() && e.end > e.start) {
+            return Err(AlignmentError::Length {
+                layout,
+                index,
+                length: e.length(),
+            });
+        }
+        if index > 0 {
+            let expected = list[index - 1].end;
+            let tolerance = CONTIGUITY * (1.0 + expected.abs());
+            if (e.start - expected).abs() > tolerance {
+                return Err(AlignmentError::Gap {
+                    layout,
+                    index,
+                    start: e.start,
+                    expected,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn extent<L>(list: &[Element<L>]) -> (f64, f64) {
+    (list[0].start, list[list.len() - 1].end)
+}
+
+impl Alignment {
+    /// Checks and makes an alignment: each list non-empty, elements of
+    /// positive length following each other without gaps, all three lists
+    /// covering the same stations; |θ| < π/2, |e| < B, finite values.
+    pub fn new(
+        horizontal: Vec<Element<HorizontalLaw>>,
+        vertical: Vec<Element<VerticalLaw>>,
+        cant: Vec<Element<CantLaw>>,
+        settings: TrackSettings,
+    ) -> Result<Alignment, AlignmentError> {
+        if !(settings.cant_base > 0.0 && settings.cant_base.is_finite()) {
+            return Err(AlignmentError::Setting(format!(
+                "cant base {} m: expected a positive length",
+                settings.cant_base
+            )));
+        }
+        if !(settings.gravity > 0.0 && settings.gravity.is_finite()) {
+            return Err(AlignmentError::Setting(format!(
+                "gravity {} m/s²: expected a positive value",
+                settings.gravity
+            )));
+        }
+        if !(settings.origin.iter().all(|c| c.is_finite()) && settings.heading.is_finite()) {
+            return Err(AlignmentError::Setting(
+                "origin and heading: expected finite values".into(),
+            ));
+        }
+        check_list(Layout::Horizontal, &horizontal)?;
+        check_list(Layout::Vertical, &vertical)?;
+        check_list(Layout::Cant, &cant)?;
+        let (h_start, h_end) = extent(&horizontal);
+        for (layout, (start, end)) in [
+            (Layout::Vertical, extent(&vertical)),
+            (Layout::Cant, extent(&cant)),
+        ] {
+            let tol = CONTIGUITY * (1.0 + h_end.abs().max(h_start.abs()));
+            if (start - h_start).abs() > tol || (end - h_end).abs() > tol {
+                return Err(AlignmentError::Extent {
+                    layout,
+                    start,
+                    end,
+                    h_start,
+                    h_end,
+                });
+            }
+        }
+        let bad = |layout, index, what: String| AlignmentError::Value {
+            layout,
+            index,
+            what,
+        };
+        for (i, e) in horizontal.iter().enumerate() {
+            let ok = match e.law {
+                HorizontalLaw::Shaped { start, end, h, .. } => {
+                    start.is_finite() && end.is_finite() && h.is_finite()
+                }
+                HorizontalLaw::Cubic { end } => end.is_finite() && end != 0.0,
+            };
+            if !ok {
+                return Err(bad(
+                    Layout::Horizontal,
+                    i,
+                    "expected finite curvatures (and a non-zero end curvature for a cubic)".into(),
+                ));
+            }
+        }
+        for (i, e) in vertical.iter().enumerate() {
+            let (ok, what) = match e.law {
+                VerticalLaw::Arc { start, end } => (
+                    start.abs() < std::f64::consts::FRAC_PI_2
+                        && end.abs() < std::f64::consts::FRAC_PI_2,
+                    "expected |θ| < π/2",
+                ),
+                VerticalLaw::Parabola { start, end } => (
+                    start.is_finite() && end.is_finite(),
+                    "expected finite grades",
+                ),
+                VerticalLaw::Clothoid {
+                    start,
+                    c_v_start,
+                    c_v_end,
+                } => (
+                    start.abs() < std::f64::consts::FRAC_PI_2
+                        && c_v_start.is_finite()
+                        && c_v_end.is_finite(),
+                    "expected |θ| < π/2 and finite curvatures",
+                ),
+            };
+            if !ok {
+                return Err(bad(Layout::Vertical, i, what.into()));
+            }
+        }
+        for (i, e) in cant.iter().enumerate() {
+            let b = settings.cant_base;
+            if !(e.law.start.abs() < b && e.law.end.abs() < b) {
+                return Err(bad(
+                    Layout::Cant,
+                    i,
+                    format!(
+                        "cant {} → {} m: expected |e| < cant base {b} m",
+                        e.law.start, e.law.end
+                    ),
+                ));
+            }
+        }
+        Ok(Alignment {
+            horizontal,
+            vertical,
+            cant,
+            settings,
+        })
+    }
+
+    /// The horizontal elements, in order.
+    pub fn horizontal(&self) -> &[Element<HorizontalLaw>] {
+        &self.horizontal
+    }
+
+    /// The vertical elements, in order.
+    pub fn vertical(&self) -> &[Element<VerticalLaw>] {
+        &self.vertical
+    }
+
+    /// The cant elements, in order.
+    pub fn cant(&self) -> &[Element<CantLaw>] {
+        &self.cant
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TrackSettings {
+        &self.settings
+    }
+
+    /// First and last station [m].
+    pub fn stations(&self) -> (f64, f64) {
+        extent(&self.horizontal)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat(start: f64, length: f64) -> Element<VerticalLaw> {
+        Element {
+            start,
+            end: start + length,
+            law: VerticalLaw::Arc {
+                start: 0.0,
+                end: 0.0,
+            },
+        }
+    }
+
+    fn straight(start: f64, length: f64) -> Element<HorizontalLaw> {
+        Element {
+            start,
+            end: start + length,
+            law: HorizontalLaw::Shaped {
+                start: 0.0,
+                end: 0.0,
+                shape: Shape::Linear,
+                h: 0.0,
+            },
+        }
+    }
+
+    fn level(start: f64, length: f64) -> Element<CantLaw> {
+        Element {
+            start,
+            end: start + length,
+            law: CantLaw {
+                start: 0.0,
+                end: 0.0,
+                shape: Shape::Linear,
+            },
+        }
+    }
+
+    #[test]
+    fn lists_must_be_contiguous_and_cover_the_same_stations() {
+        let s = TrackSettings::default();
+        assert!(Alignment::new(
+            vec![straight(0.0, 100.0)],
+            vec![flat(0.0, 40.0), flat(40.0, 60.0)],
+            vec![level(0.0, 100.0)],
+            s
+        )
+        .is_ok());
+        let e = Alignment::new(vec![], vec![flat(0.0, 1.0)], vec![level(0.0, 1.0)], s).unwrap_err();
+        assert_eq!(e, AlignmentError::Empty(Layout::Horizontal));
+        let e = Alignment::new(
+            vec![straight(0.0, 100.0)],
+            vec![flat(0.0, 40.0), flat(41.0, 59.0)],
+            vec![level(0.0, 100.0)],
+            s,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            AlignmentError::Gap {
+                layout: Layout::Vertical,
+                index: 1,
+                ..
+            }
+        ));
+        let e = Alignment::new(
+            vec![straight(0.0, 100.0)],
+            vec![flat(0.0, 100.0)],
+            vec![level(0.0, 90.0)],
+            s,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            AlignmentError::Extent {
+                layout: Layout::Cant,
+                ..
+            }
+        ));
+        let e = Alignment::new(
+            vec![straight(0.0, 0.0)],
+            vec![flat(0.0, 100.0)],
+            vec![level(0.0, 90.0)],
+            s,
+        )
+        .unwrap_err();
+        assert!(matches!(e, AlignmentError::Length { .. }));
+    }
+
+    #[test]
+    fn bank_formulas_and_their_rates() {
+        let (e, b) = (0.1, 1.5);
+        for f in [BankFormula::Asin, BankFormula::Atan] {
+            let h = 1e-7;
+            let fd = (f.bank_angle(e + h, b) - f.bank_angle(e - h, b)) / (2.0 * h);
+            assert!((f.bank_angle_per_cant(e, b) - fd).abs() < 1e-8);
+        }
+    }
+}

@@ -1,0 +1,769 @@
+//! The element laws of an [`super::alignment::Alignment`] evaluated at a
+//! station: horizontal curvature and its integral, the vertical angle with
+//! its curvature, arc length and height, and the track bank angle — each in
+//! closed form where one exists, by Gauss–Legendre quadrature where not.
+//!
+//! Stations are measured in the alignment's stationing: the 3D arc length s
+//! (`Stationing::Arc`) or the horizontal distance u (`Stationing::Horizontal`).
+//! Rates are per station unit here; the segment converts them to rates per s.
+
+use super::alignment::{
+    BankFormula, BankInterpolation, CantLaw, Element, HorizontalLaw, Stationing, VerticalLaw,
+};
+use super::quadrature::{gauss_legendre, sinc};
+use super::shape::{viennese_coupling, Shape};
+
+/// ξ of `station` in the element [start, end], clamped to [0, 1] and exactly 1 at its end.
+fn fraction(station: f64, start: f64, end: f64) -> f64 {
+    if station >= end {
+        1.0
+    } else {
+        ((station - start) / (end - start)).clamp(0.0, 1.0)
+    }
+}
+
+/// The horizontal curvature law of one element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Horizontal {
+    start: f64,
+    end: f64,
+    law: HorizontalForm,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum HorizontalForm {
+    /// C_H = start·(1 − f) + end·f + k·w(ξ).
+    Shaped {
+        start: f64,
+        end: f64,
+        shape: Shape,
+        k: f64,
+    },
+    /// y = a x³ along the start tangent, the station running along the curve.
+    Cubic { a: f64 },
+}
+
+impl Horizontal {
+    fn length(&self) -> f64 {
+        self.end - self.start
+    }
+
+    /// The law of `element`; `cant_ratio` gives e/B at a station (for the Viennese bend's coupling).
+    pub fn new(element: &Element<HorizontalLaw>, cant_ratio: impl Fn(f64) -> (f64, f64)) -> Self {
+        let law = match element.law {
+            HorizontalLaw::Shaped {
+                start,
+                end,
+                shape,
+                h,
+            } => {
+                let k = if shape == Shape::Viennese && h != 0.0 {
+                    let (psi_start, _) = cant_ratio(element.start);
+                    let (_, psi_end) = cant_ratio(element.end);
+                    viennese_coupling::coefficient(h, element.length(), psi_start, psi_end)
+                } else {
+                    0.0
+                };
+                HorizontalForm::Shaped {
+                    start,
+                    end,
+                    shape,
+                    k,
+                }
+            }
+            HorizontalLaw::Cubic { end } => HorizontalForm::Cubic {
+                a: end / (6.0 * element.length()),
+            },
+        };
+        Horizontal {
+            start: element.start,
+            end: element.end,
+            law,
+        }
+    }
+
+    /// Whether C_H is the same everywhere in the element (a tangent or a circular curve).
+    pub fn is_constant(&self) -> bool {
+        matches!(self.law, HorizontalForm::Shaped { start, end, k, .. } if start == end && k == 0.0)
+    }
+
+    /// Whether C_H is linear in the station (the clothoid).
+    pub fn is_linear(&self) -> bool {
+        matches!(
+            self.law,
+            HorizontalForm::Shaped {
+                shape: Shape::Linear,
+                ..
+            }
+        ) || self.is_constant()
+    }
+
+    /// Whether C_H is 0 throughout.
+    pub fn is_zero(&self) -> bool {
+        matches!(self.law, HorizontalForm::Shaped { start, end, k, .. } if start == 0.0 && end == 0.0 && k == 0.0)
+    }
+
+    /// dC_H/d(station) of a linear law.
+    pub fn linear_slope(&self) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped { start, end, .. } => (end - start) / self.length(),
+            HorizontalForm::Cubic { .. } => f64::NAN,
+        }
+    }
+
+    /// Station where the law's second derivative jumps (the middle of a Helmert law).
+    pub fn kink(&self) -> Option<f64> {
+        match self.law {
+            HorizontalForm::Shaped {
+                shape: Shape::Helmert,
+                ..
+            } => Some((self.start + self.end) / 2.0),
+            _ => None,
+        }
+    }
+
+    /// C_H at `station`.
+    pub fn c_h(&self, station: f64) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped {
+                start,
+                end,
+                shape,
+                k,
+            } => {
+                let x = fraction(station, self.start, self.end);
+                let c = shape.blend(start, end, x);
+                if k == 0.0 {
+                    c
+                } else {
+                    c + k * viennese_coupling::value(x)
+                }
+            }
+            HorizontalForm::Cubic { a } => {
+                let x = self.cubic_x(station);
+                let slope = 3.0 * a * x * x;
+                6.0 * a * x / (1.0 + slope * slope).powf(1.5)
+            }
+        }
+    }
+
+    /// dC_H/d(station) at `station`.
+    pub fn c_h_rate(&self, station: f64) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped {
+                start,
+                end,
+                shape,
+                k,
+            } => {
+                let x = fraction(station, self.start, self.end);
+                ((end - start) * shape.slope(x) + k * viennese_coupling::slope(x)) / self.length()
+            }
+            HorizontalForm::Cubic { a } => {
+                // κ(x) = 6ax/(1 + 9a²x⁴)^{3/2}; dκ/du = (dκ/dx)/(du/dx), du/dx = √(1 + 9a²x⁴).
+                let x = self.cubic_x(station);
+                let q = 1.0 + 9.0 * a * a * x * x * x * x;
+                let dk_dx = 6.0 * a * (1.0 - 27.0 * a * a * x * x * x * x) / q.powf(2.5);
+                dk_dx / q.sqrt()
+            }
+        }
+    }
+
+    /// Sign of C_H just beyond `station` inside the element, towards larger
+    /// stations (`ahead`) or smaller ones: the σ of the Frenet bank angle's limit.
+    pub fn sign_beyond(&self, station: f64, ahead: bool) -> f64 {
+        let rate = self.c_h_rate(station);
+        if self.is_linear() {
+            if rate == 0.0 {
+                return 1.0;
+            }
+            return if ahead { rate.signum() } else { -rate.signum() };
+        }
+        // Smooth laws can start with zero slope: look a little way inside.
+        let step = self.length() * 1e-6;
+        let probe = if ahead {
+            station + step
+        } else {
+            station - step
+        };
+        let value = self.c_h(probe.clamp(self.start, self.end));
+        if value == 0.0 {
+            1.0
+        } else {
+            value.signum()
+        }
+    }
+
+    /// ∫ C_H d(station) over [a, b].
+    pub fn integral(&self, a: f64, b: f64) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped {
+                start,
+                end,
+                shape,
+                k,
+            } => {
+                let xa = fraction(a, self.start, self.end);
+                let xb = fraction(b, self.start, self.end);
+                let mut v = shape.blend_integral(start, end, xa, xb);
+                if k != 0.0 {
+                    v += k * (viennese_coupling::integral(xb) - viennese_coupling::integral(xa));
+                }
+                v * self.length()
+            }
+            HorizontalForm::Cubic { a: coefficient } => {
+                let (xa, xb) = (self.cubic_x(a), self.cubic_x(b));
+                (3.0 * coefficient * xb * xb).atan() - (3.0 * coefficient * xa * xa).atan()
+            }
+        }
+    }
+
+    /// An upper bound of |C_H| in the element, to size quadrature panels.
+    pub fn max_abs(&self) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped { start, end, k, .. } => {
+                start.abs().max(end.abs()) + 0.05 * k.abs()
+            }
+            HorizontalForm::Cubic { a } => 6.0 * a.abs() * self.length(),
+        }
+    }
+
+    /// An upper bound of |dC_H/d(station)|.
+    pub fn max_rate(&self) -> f64 {
+        match self.law {
+            HorizontalForm::Shaped { start, end, k, .. } => {
+                (2.2 * (end - start).abs() + 0.3 * k.abs()) / self.length()
+            }
+            HorizontalForm::Cubic { a } => 6.0 * a.abs(),
+        }
+    }
+
+    /// x along the start tangent of a cubic at `station`: the root of arc length(x) = station − start.
+    fn cubic_x(&self, station: f64) -> f64 {
+        let HorizontalForm::Cubic { a } = self.law else {
+            return 0.0;
+        };
+        let u = (station - self.start).clamp(0.0, self.length());
+        let speed = |x: f64| (1.0 + 9.0 * a * a * x * x * x * x).sqrt();
+        let arc = |x: f64| gauss_legendre(0.0, x, 4, |v| [speed(v), 0.0])[0];
+        let mut x = u;
+        for _ in 0..30 {
+            let step = (arc(x) - u) / speed(x);
+            x -= step;
+            if step.abs() <= 1e-15 * (1.0 + u) {
+                break;
+            }
+        }
+        x
+    }
+}
+
+/// Stable asin(y)/y, 1 at 0.
+fn asinc(y: f64) -> f64 {
+    if y.abs() < 1e-4 {
+        1.0 + y * y / 6.0
+    } else {
+        y.asin() / y
+    }
+}
+
+/// The vertical law of one element, in the alignment's stationing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertical {
+    start: f64,
+    end: f64,
+    form: VerticalForm,
+}
+
+/// Vertical angle and curvatures at a station.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalState {
+    /// θ [rad].
+    pub theta: f64,
+    /// C_V = dθ/ds [1/m].
+    pub c_v: f64,
+    /// dC_V/ds [1/m²].
+    pub c_v_rate: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum VerticalForm {
+    /// Arc stationing, θ = θ0 + c σ (σ = s from the element start), θ1 at the end.
+    ArcS { theta0: f64, theta1: f64, c: f64 },
+    /// Arc stationing, θ = θ0 + c0 σ + d σ²/2.
+    ClothoidS { theta0: f64, c0: f64, d: f64 },
+    /// Arc stationing, tan θ = g0 + k u with u the horizontal distance
+    /// reached after arc length σ (found by Newton's method).
+    ParabolaS { g0: f64, k: f64 },
+    /// Horizontal stationing, sin θ = sin θ0 + c σ (σ = u from the element start).
+    ArcU { sin0: f64, c: f64 },
+    /// Horizontal stationing, sin θ = sin θ0 + c0 σ + d σ²/2.
+    ClothoidU { sin0: f64, c0: f64, d: f64 },
+    /// Horizontal stationing, tan θ = g0 + k σ.
+    ParabolaU { g0: f64, k: f64 },
+}
+
+/// G(g) = ∫₀^g √(1 + x²) dx.
+fn g_integral(g: f64) -> f64 {
+    (g * (1.0 + g * g).sqrt() + g.asinh()) / 2.0
+}
+
+impl Vertical {
+    fn length(&self) -> f64 {
+        self.end - self.start
+    }
+
+    /// The law of `element` in `stationing`.
+    pub fn new(element: &Element<VerticalLaw>, stationing: Stationing) -> Self {
+        let l = element.length();
+        let form = match (element.law, stationing) {
+            (VerticalLaw::Arc { start, end }, Stationing::Arc) => VerticalForm::ArcS {
+                theta0: start,
+                theta1: end,
+                c: (end - start) / l,
+            },
+            (VerticalLaw::Arc { start, end }, Stationing::Horizontal) => VerticalForm::ArcU {
+                sin0: start.sin(),
+                c: (end.sin() - start.sin()) / l,
+            },
+            (
+                VerticalLaw::Clothoid {
+                    start,
+                    c_v_start,
+                    c_v_end,
+                },
+                Stationing::Arc,
+            ) => VerticalForm::ClothoidS {
+                theta0: start,
+                c0: c_v_start,
+                d: (c_v_end - c_v_start) / l,
+            },
+            (
+                VerticalLaw::Clothoid {
+                    start,
+                    c_v_start,
+                    c_v_end,
+                },
+                Stationing::Horizontal,
+            ) => VerticalForm::ClothoidU {
+                sin0: start.sin(),
+                c0: c_v_start,
+                d: (c_v_end - c_v_start) / l,
+            },
+            (VerticalLaw::Parabola { start, end }, Stationing::Horizontal) => {
+                VerticalForm::ParabolaU {
+                    g0: start,
+                    k: (end - start) / l,
+                }
+            }
+            (VerticalLaw::Parabola { start, end }, Stationing::Arc) => {
+                if start == end {
+                    VerticalForm::ArcS {
+                        theta0: start.atan(),
+                        theta1: start.atan(),
+                        c: 0.0,
+                    }
+                } else {
+                    // The horizontal length whose parabola has arc length l.
+                    let mean = (g_integral(end) - g_integral(start)) / (end - start);
+                    VerticalForm::ParabolaS {
+                        g0: start,
+                        k: (end - start) / (l / mean),
+                    }
+                }
+            }
+        };
+        Vertical {
+            start: element.start,
+            end: element.end,
+            form,
+        }
+    }
+
+    fn sigma(&self, station: f64) -> f64 {
+        (station - self.start).clamp(0.0, self.length())
+    }
+
+    /// Whether θ is linear in s (a circular arc or a constant gradient) in arc stationing.
+    pub fn arc_in_s(&self) -> Option<(f64, f64)> {
+        match self.form {
+            VerticalForm::ArcS { theta0, c, .. } => Some((theta0, c)),
+            _ => None,
+        }
+    }
+
+    /// Whether C_V is 0 throughout (a constant gradient).
+    pub fn is_straight(&self) -> bool {
+        match self.form {
+            VerticalForm::ArcS { c, .. } | VerticalForm::ArcU { c, .. } => c == 0.0,
+            VerticalForm::ParabolaS { k, .. } | VerticalForm::ParabolaU { k, .. } => k == 0.0,
+            VerticalForm::ClothoidS { c0, d, .. } | VerticalForm::ClothoidU { c0, d, .. } => {
+                c0 == 0.0 && d == 0.0
+            }
+        }
+    }
+
+    /// Horizontal distance reached after arc length σ on a parabola of arc stationing.
+    fn parabola_u(&self, g0: f64, k: f64, sigma: f64) -> f64 {
+        let speed = |u: f64| (1.0 + (g0 + k * u).powi(2)).sqrt();
+        let arc = |u: f64| (g_integral(g0 + k * u) - g_integral(g0)) / k;
+        let mut u = sigma / speed(0.0);
+        for _ in 0..50 {
+            let step = (arc(u) - sigma) / speed(u);
+            u -= step;
+            if step.abs() <= 1e-15 * (1.0 + sigma) {
+                break;
+            }
+        }
+        u
+    }
+
+    /// θ, C_V and dC_V/ds at `station`.
+    pub fn at(&self, station: f64) -> VerticalState {
+        let x = self.sigma(station);
+        match self.form {
+            VerticalForm::ArcS { theta0, theta1, c } => VerticalState {
+                theta: if station >= self.end {
+                    theta1
+                } else {
+                    theta0 + c * x
+                },
+                c_v: c,
+                c_v_rate: 0.0,
+            },
+            VerticalForm::ClothoidS { theta0, c0, d } => VerticalState {
+                theta: theta0 + x * (c0 + d * x / 2.0),
+                c_v: c0 + d * x,
+                c_v_rate: d,
+            },
+            VerticalForm::ParabolaS { g0, k } => {
+                let u = self.parabola_u(g0, k, x);
+                Self::parabola_state(g0 + k * u, k)
+            }
+            VerticalForm::ArcU { sin0, c } => VerticalState {
+                theta: (sin0 + c * x).asin(),
+                c_v: c,
+                c_v_rate: 0.0,
+            },
+            VerticalForm::ClothoidU { sin0, c0, d } => {
+                let theta = (sin0 + x * (c0 + d * x / 2.0)).asin();
+                VerticalState {
+                    theta,
+                    c_v: c0 + d * x,
+                    // dC_V/ds = (dC_V/du)(du/ds).
+                    c_v_rate: d * theta.cos(),
+                }
+            }
+            VerticalForm::ParabolaU { g0, k } => Self::parabola_state(g0 + k * x, k),
+        }
+    }
+
+    /// θ = atan g; C_V = dθ/ds = k cos³θ; dC_V/ds = −3k² cos⁵θ sinθ.
+    fn parabola_state(g: f64, k: f64) -> VerticalState {
+        let theta = g.atan();
+        let (st, ct) = theta.sin_cos();
+        let c3 = ct * ct * ct;
+        VerticalState {
+            theta,
+            c_v: k * c3,
+            c_v_rate: -3.0 * k * k * c3 * ct * ct * st,
+        }
+    }
+
+    /// Arc length from station `a` to station `b` (b − a in arc stationing).
+    pub fn arc_length(&self, a: f64, b: f64) -> f64 {
+        let (xa, xb) = (self.sigma(a), self.sigma(b));
+        match self.form {
+            VerticalForm::ArcS { .. }
+            | VerticalForm::ClothoidS { .. }
+            | VerticalForm::ParabolaS { .. } => b - a,
+            VerticalForm::ArcU { sin0, c } => {
+                // s = Δθ / C_V, formed without cancellation for small Δθ:
+                // sin Δθ = d (cos θa + sin θa (sin θa + sin θb)/(cos θa + cos θb)), d = c Δu.
+                let (sa, sb) = (sin0 + c * xa, sin0 + c * xb);
+                let (ca, cb) = ((1.0 - sa * sa).sqrt(), (1.0 - sb * sb).sqrt());
+                let factor = ca + sa * (sa + sb) / (ca + cb);
+                let d = c * (xb - xa);
+                (xb - xa) * factor * asinc(d * factor)
+            }
+            VerticalForm::ParabolaU { g0, k } => {
+                self.quadrature(xa, xb, |x| (1.0 + (g0 + k * x).powi(2)).sqrt())
+            }
+            VerticalForm::ClothoidU { sin0, c0, d } => self.quadrature(xa, xb, |x| {
+                let s = sin0 + x * (c0 + d * x / 2.0);
+                1.0 / (1.0 - s * s).sqrt()
+            }),
+        }
+    }
+
+    /// Height gained from station `a` to station `b`.
+    pub fn rise(&self, a: f64, b: f64) -> f64 {
+        let (xa, xb) = (self.sigma(a), self.sigma(b));
+        match self.form {
+            VerticalForm::ArcS { theta0, c, .. } => {
+                let half = (xb - xa) / 2.0;
+                2.0 * half * (theta0 + c * (xa + half)).sin() * sinc(c * half)
+            }
+            VerticalForm::ClothoidS { .. } => {
+                self.quadrature(xa, xb, |x| self.at(self.start + x).theta.sin())
+            }
+            VerticalForm::ParabolaS { g0, k } => {
+                let (ua, ub) = (self.parabola_u(g0, k, xa), self.parabola_u(g0, k, xb));
+                (ub - ua) * (g0 + k * (ua + ub) / 2.0)
+            }
+            VerticalForm::ArcU { sin0, c } => {
+                // ∫ tan θ du = (cos θa − cos θb)/c = Δu (sin θa + sin θb)/(cos θa + cos θb).
+                let (sa, sb) = (sin0 + c * xa, sin0 + c * xb);
+                let (ca, cb) = ((1.0 - sa * sa).sqrt(), (1.0 - sb * sb).sqrt());
+                (xb - xa) * (sa + sb) / (ca + cb)
+            }
+            VerticalForm::ParabolaU { g0, k } => (xb - xa) * (g0 + k * (xa + xb) / 2.0),
+            VerticalForm::ClothoidU { sin0, c0, d } => self.quadrature(xa, xb, |x| {
+                let s = sin0 + x * (c0 + d * x / 2.0);
+                s / (1.0 - s * s).sqrt()
+            }),
+        }
+    }
+
+    /// ∫ f over [xa, xb] (element distances) on panels short enough for the law's curvature.
+    fn quadrature(&self, xa: f64, xb: f64, f: impl Fn(f64) -> f64) -> f64 {
+        let rate = match self.form {
+            VerticalForm::ClothoidS { c0, d, .. } | VerticalForm::ClothoidU { c0, d, .. } => {
+                c0.abs().max((c0 + d * self.length()).abs()) + d.abs().sqrt()
+            }
+            VerticalForm::ParabolaU { k, .. } | VerticalForm::ParabolaS { k, .. } => k.abs(),
+            _ => 0.0,
+        };
+        let panels = ((xb - xa).abs() * rate / 0.25).ceil().clamp(1.0, 1e6) as usize;
+        gauss_legendre(xa, xb, panels, |x| [f(x), 0.0])[0]
+    }
+
+    /// An upper bound of |C_V| in the element, to size quadrature panels.
+    pub fn max_abs(&self) -> f64 {
+        match self.form {
+            VerticalForm::ArcS { c, .. } | VerticalForm::ArcU { c, .. } => c.abs(),
+            VerticalForm::ClothoidS { c0, d, .. } | VerticalForm::ClothoidU { c0, d, .. } => {
+                c0.abs().max((c0 + d * self.length()).abs())
+            }
+            VerticalForm::ParabolaS { k, .. } | VerticalForm::ParabolaU { k, .. } => k.abs(),
+        }
+    }
+}
+
+/// The cant law of one element and the bank angle it gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cant {
+    start: f64,
+    end: f64,
+    law: CantLaw,
+    phi: [f64; 2],
+    interpolation: BankInterpolation,
+    formula: BankFormula,
+    base: f64,
+}
+
+impl Cant {
+    fn length(&self) -> f64 {
+        self.end - self.start
+    }
+
+    /// The law of `element` with the settings that turn cant into a bank angle.
+    pub fn new(
+        element: &Element<CantLaw>,
+        interpolation: BankInterpolation,
+        formula: BankFormula,
+        base: f64,
+    ) -> Self {
+        Cant {
+            start: element.start,
+            end: element.end,
+            law: element.law,
+            phi: [
+                formula.bank_angle(element.law.start, base),
+                formula.bank_angle(element.law.end, base),
+            ],
+            interpolation,
+            formula,
+            base,
+        }
+    }
+
+    /// Whether φ_t is linear in the station.
+    pub fn is_linear(&self) -> bool {
+        (self.law.shape == Shape::Linear && self.interpolation == BankInterpolation::Angle)
+            || self.law.start == self.law.end
+    }
+
+    /// The cant e at `station` [m].
+    pub fn cant(&self, station: f64) -> f64 {
+        let x = fraction(station, self.start, self.end);
+        match self.interpolation {
+            BankInterpolation::Cant => self.law.shape.blend(self.law.start, self.law.end, x),
+            // e follows from the interpolated angle: sin φ_t = e/B (or tan).
+            BankInterpolation::Angle => {
+                let phi = self.law.shape.blend(self.phi[0], self.phi[1], x);
+                match self.formula {
+                    BankFormula::Asin => self.base * phi.sin(),
+                    BankFormula::Atan => self.base * phi.tan(),
+                }
+            }
+        }
+    }
+
+    /// e/B at the element's start and end (the Viennese bend's ψ).
+    pub fn end_ratios(&self) -> (f64, f64) {
+        (self.law.start / self.base, self.law.end / self.base)
+    }
+
+    /// φ_t and dφ_t/d(station) at `station`.
+    pub fn bank(&self, station: f64) -> (f64, f64) {
+        let x = fraction(station, self.start, self.end);
+        let shape = self.law.shape;
+        match self.interpolation {
+            BankInterpolation::Angle => (
+                shape.blend(self.phi[0], self.phi[1], x),
+                (self.phi[1] - self.phi[0]) * shape.slope(x) / self.length(),
+            ),
+            BankInterpolation::Cant => {
+                let e = shape.blend(self.law.start, self.law.end, x);
+                let de = (self.law.end - self.law.start) * shape.slope(x) / self.length();
+                (
+                    self.formula.bank_angle(e, self.base),
+                    self.formula.bank_angle_per_cant(e, self.base) * de,
+                )
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn el<L>(start: f64, length: f64, law: L) -> Element<L> {
+        Element {
+            start,
+            end: start + length,
+            law,
+        }
+    }
+
+    #[test]
+    fn horizontal_integrals_match_quadrature_of_the_curvature() {
+        let no_cant = |_: f64| (0.0, 0.1 / 1.5);
+        for shape in Shape::ALL {
+            let h = Horizontal::new(
+                &el(
+                    10.0,
+                    100.0,
+                    HorizontalLaw::Shaped {
+                        start: 0.001,
+                        end: 1.0 / 300.0,
+                        shape,
+                        h: 1.8,
+                    },
+                ),
+                no_cant,
+            );
+            for (a, b) in [(10.0, 110.0), (20.0, 57.5), (60.0, 61.0)] {
+                let mid = (a + b) / 2.0;
+                let f = |v: f64| [h.c_h(v), 0.0];
+                let q = gauss_legendre(a, mid.min(60.0).max(a), 20, f)[0]
+                    + gauss_legendre(mid.min(60.0).max(a), b, 20, f)[0];
+                assert!((h.integral(a, b) - q).abs() < 1e-14, "{shape:?} [{a}, {b}]");
+                let fd = (h.c_h(mid + 1e-4) - h.c_h(mid - 1e-4)) / 2e-4;
+                assert!((h.c_h_rate(mid) - fd).abs() < 1e-10, "{shape:?} rate");
+            }
+        }
+    }
+
+    #[test]
+    fn the_cubic_is_the_parabola_it_names() {
+        // y = x³/(6RL) with R = 300, L = 100: heading atan(x²/(2RL)) and arc length.
+        let h = Horizontal::new(
+            &el(0.0, 100.0, HorizontalLaw::Cubic { end: 1.0 / 300.0 }),
+            |_| (0.0, 0.0),
+        );
+        let x = h.cubic_x(100.0);
+        let arc = gauss_legendre(0.0, x, 10, |v| {
+            [(1.0 + (v * v / (2.0 * 300.0 * 100.0)).powi(2)).sqrt(), 0.0]
+        })[0];
+        assert!(
+            (arc - 100.0).abs() < 1e-12 && (x - 99.72).abs() < 0.01,
+            "{x}"
+        );
+        let heading = h.integral(0.0, 100.0);
+        assert!((heading - (x * x / 60_000.0).atan()).abs() < 1e-15);
+        let q = gauss_legendre(0.0, 100.0, 20, |v| [h.c_h(v), 0.0])[0];
+        assert!((heading - q).abs() < 1e-13);
+    }
+
+    #[test]
+    fn vertical_laws_in_both_stationings() {
+        // A circular vertical arc of radius 2000 m from θ = 0.01 to 0.05.
+        let (t0, t1, r) = (0.01f64, 0.05f64, 2000.0);
+        let arc_s = Vertical::new(
+            &el(0.0, r * (t1 - t0), VerticalLaw::Arc { start: t0, end: t1 }),
+            Stationing::Arc,
+        );
+        let lu = r * (t1.sin() - t0.sin());
+        let arc_u = Vertical::new(
+            &el(0.0, lu, VerticalLaw::Arc { start: t0, end: t1 }),
+            Stationing::Horizontal,
+        );
+        assert!((arc_u.arc_length(0.0, lu) - r * (t1 - t0)).abs() < 1e-9);
+        assert!((arc_u.rise(0.0, lu) - r * (t0.cos() - t1.cos())).abs() < 1e-9);
+        assert!((arc_s.rise(0.0, r * (t1 - t0)) - r * (t0.cos() - t1.cos())).abs() < 1e-9);
+        assert!(
+            (arc_u.at(lu).theta - t1).abs() < 1e-15 && (arc_u.at(0.0).c_v - 1.0 / r).abs() < 1e-15
+        );
+        // A parabola: the same grades in u and, through its arc length, in s.
+        let (g0, g1, l) = (0.01, 0.04, 300.0);
+        let pu = Vertical::new(
+            &el(0.0, l, VerticalLaw::Parabola { start: g0, end: g1 }),
+            Stationing::Horizontal,
+        );
+        let ls = pu.arc_length(0.0, l);
+        let ps = Vertical::new(
+            &el(0.0, ls, VerticalLaw::Parabola { start: g0, end: g1 }),
+            Stationing::Arc,
+        );
+        assert!((ps.at(ls).theta - g1.atan()).abs() < 1e-14);
+        assert!((ps.rise(0.0, ls) - pu.rise(0.0, l)).abs() < 1e-10);
+        assert!((pu.rise(0.0, l) - (g0 + g1) / 2.0 * l).abs() < 1e-12);
+        // C_V = dθ/ds by finite differences along s.
+        let h = 1e-3;
+        let th = |s: f64| ps.at(s).theta;
+        let fd = (th(100.0 + h) - th(100.0 - h)) / (2.0 * h);
+        assert!((ps.at(100.0).c_v - fd).abs() < 1e-11);
+        let cv = |s: f64| ps.at(s).c_v;
+        let fd2 = (cv(100.0 + h) - cv(100.0 - h)) / (2.0 * h);
+        assert!((ps.at(100.0).c_v_rate - fd2).abs() < 1e-13);
+    }
+
+    #[test]
+    fn cant_follows_its_shape_in_cant_or_in_angle() {
+        let e = el(
+            0.0,
+            100.0,
+            CantLaw {
+                start: 0.0,
+                end: 0.15,
+                shape: Shape::Bloss,
+            },
+        );
+        let by_cant = Cant::new(&e, BankInterpolation::Cant, BankFormula::Asin, 1.5);
+        let by_angle = Cant::new(&e, BankInterpolation::Angle, BankFormula::Asin, 1.5);
+        for x in [0.0, 25.0, 50.0, 80.0, 100.0] {
+            let expect = 0.15 * Shape::Bloss.value(x / 100.0);
+            assert!((by_cant.cant(x) - expect).abs() < 1e-16);
+            assert!((by_cant.bank(x).0 - (expect / 1.5).asin()).abs() < 1e-16);
+            let fd = (by_angle.bank(x + 1e-4).0 - by_angle.bank(x - 1e-4).0) / 2e-4;
+            if x > 0.0 && x < 100.0 {
+                assert!((by_angle.bank(x).1 - fd).abs() < 1e-10);
+                let fd = (by_cant.bank(x + 1e-4).0 - by_cant.bank(x - 1e-4).0) / 2e-4;
+                assert!((by_cant.bank(x).1 - fd).abs() < 1e-10);
+            }
+        }
+    }
+}
