@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::geometry::Track;
 use crate::input::{read_track, SettingsOverride, TrackInput};
 use crate::mesh::Mesh;
-use crate::output::csv::{write_joints, write_nodes, WriteStats};
+use crate::output::csv::{write_joints, write_nodes_with_progress, WriteStats};
 use crate::output::mcap::write::write_mcap;
 use crate::output::mcap::Compression;
 use crate::output::{Inputs, OutputLock, OutputSet};
@@ -77,9 +77,30 @@ pub fn build(
     out_dir: Option<&Path>,
     output: &OutputOptions,
 ) -> Result<BuildOutcome, Error> {
+    build_with_progress(input, overrides, out_dir, output, &|_| {})
+}
+
+/// How far the writing of a build is: node records written so far, and in all
+/// (the node count times the number of formats that write every node).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Node records written.
+    pub done: u64,
+    /// Node records to write.
+    pub total: u64,
+}
+
+/// [`build`], calling `progress` as the node records are written (for a progress bar).
+pub fn build_with_progress(
+    input: &Path,
+    overrides: &SettingsOverride,
+    out_dir: Option<&Path>,
+    output: &OutputOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<BuildOutcome, Error> {
     check_formats(output)?;
     let input = read_track(input, overrides)?;
-    build_input(input, out_dir, output)
+    build_input_with_progress(input, out_dir, output, progress)
 }
 
 fn check_formats(output: &OutputOptions) -> Result<(), Error> {
@@ -117,21 +138,33 @@ pub fn build_input(
     out_dir: Option<&Path>,
     output: &OutputOptions,
 ) -> Result<BuildOutcome, Error> {
+    build_input_with_progress(input, out_dir, output, &|_| {})
+}
+
+/// [`build_input`], calling `progress` as the node records are written.
+pub fn build_input_with_progress(
+    input: TrackInput,
+    out_dir: Option<&Path>,
+    output: &OutputOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<BuildOutcome, Error> {
     check_formats(output)?;
     let lock = OutputLock::acquire(&output_dir(&input.path, out_dir))?;
     let inputs = input_files(&input);
     let mut set = OutputSet::new(&lock, &inputs);
-    let mut outcome = stage_build(input, &mut set, output)?;
+    let mut outcome = stage_build(input, &mut set, output, progress)?;
     outcome.written = set.commit()?;
     Ok(outcome)
 }
 
 /// Builds `input` and stages its files in `set` (nothing is renamed into
 /// place until the caller commits the set); `written` is left empty.
+/// `progress` is called as node records are written.
 pub fn stage_build(
     input: TrackInput,
     set: &mut OutputSet<'_>,
     output: &OutputOptions,
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<BuildOutcome, Error> {
     check_formats(output)?;
     let paths = output_paths(&input.name, set.dir(), output);
@@ -144,6 +177,14 @@ pub fn stage_build(
     let joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
     let mut nodes = None;
     let mut paths = paths.into_iter();
+    // Every format writes every node once.
+    let passes = [Format::Csv, Format::Mcap]
+        .iter()
+        .filter(|f| output.formats.contains(f))
+        .count() as u64;
+    let total = mesh.len() as u64 * passes;
+    let mut offset = 0;
+    progress(Progress { done: 0, total });
     if output.formats.contains(&Format::Csv) {
         let (nodes_path, joints_path) = (paths.next(), paths.next());
         let (nodes_path, joints_path) = (
@@ -151,8 +192,10 @@ pub fn stage_build(
             joints_path.expect("csv paths"),
         );
         nodes = Some(set.stage(&nodes_path, |w| {
-            write_nodes(&mesh, w).map_err(|e| Error::io(&nodes_path, e))
+            let report = |done| progress(Progress { done, total });
+            write_nodes_with_progress(&mesh, w, &report).map_err(|e| Error::io(&nodes_path, e))
         })?);
+        offset += mesh.len() as u64;
         set.stage(&joints_path, |w| {
             write_joints(&joints, w).map_err(|e| Error::io(&joints_path, e))
         })?;
@@ -160,7 +203,21 @@ pub fn stage_build(
     if output.formats.contains(&Format::Mcap) {
         let path = paths.next().expect("mcap path");
         set.stage(&path, |w| {
-            write_mcap(&mesh, &joints, &input, output.compression, &path, w)
+            let report = |done| {
+                progress(Progress {
+                    done: offset + done,
+                    total,
+                })
+            };
+            write_mcap(
+                &mesh,
+                &joints,
+                &input,
+                output.compression,
+                &path,
+                w,
+                &report,
+            )
         })?;
     }
     Ok(BuildOutcome {

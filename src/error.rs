@@ -70,7 +70,7 @@ fn shorten_quotes(message: &str) -> String {
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
+        write!(f, "{}", crate::input::file::display_name(&self.file))?;
         if self.line > 0 {
             write!(f, ":{}", self.line)?;
             if self.column > 0 {
@@ -90,7 +90,7 @@ pub enum Error {
     #[error("{0}")]
     Input(#[from] InputError),
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {source}", crate::input::file::display_name(path))]
     Io {
         /// The file concerned.
         path: PathBuf,

@@ -59,7 +59,7 @@ fn describe_mcap(path: &Path) -> Result<String, Error> {
 }
 
 fn summary_indented(joints: &[JointRow]) -> String {
-    summary(joints)
+    summary(joints, crate::report::JointLimit::Worst(10))
         .lines()
         .map(|l| format!("  {l}\n"))
         .collect()

@@ -53,26 +53,63 @@ pub fn interval_count(length: f64, spacing: f64) -> usize {
     n.max(1.0) as usize
 }
 
+/// Why a mesh cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    /// The spacing is not a positive finite length.
+    #[error("spacing {0} m: expected a positive finite length")]
+    Spacing(f64),
+    /// The node count does not fit.
+    #[error("more than {max} nodes at spacing {spacing} m: use a larger spacing")]
+    TooManyNodes {
+        /// The spacing asked for [m].
+        spacing: f64,
+        /// The most nodes a mesh holds.
+        max: u64,
+    },
+}
+
 impl<'a> Mesh<'a> {
     /// The mesh of `track` with nodes at most `spacing` apart.
+    ///
+    /// # Panics
+    /// If [`Mesh::try_new`] fails: a spacing that is not positive and finite,
+    /// or more nodes than [`crate::input::validate::MAX_NODES`]. Inputs read
+    /// by [`crate::input`] are checked for both.
     pub fn new(track: &'a Track, spacing: f64) -> Mesh<'a> {
-        let intervals: Vec<usize> = track
-            .segments()
-            .iter()
-            .map(|s| interval_count(s.length(), spacing))
-            .collect();
-        let mut first_node = Vec::with_capacity(intervals.len() + 1);
-        let mut total = 0;
-        for n in &intervals {
-            first_node.push(total);
-            total += n;
+        Self::try_new(track, spacing).unwrap_or_else(|e| panic!("Mesh::new: {e}"))
+    }
+
+    /// The mesh of `track` with nodes at most `spacing` apart, or why there is none.
+    pub fn try_new(track: &'a Track, spacing: f64) -> Result<Mesh<'a>, MeshError> {
+        if !(spacing > 0.0 && spacing.is_finite()) {
+            return Err(MeshError::Spacing(spacing));
         }
-        first_node.push(total + 1);
-        Mesh {
+        let max = crate::input::validate::MAX_NODES;
+        let too_many = MeshError::TooManyNodes { spacing, max };
+        let mut intervals = Vec::with_capacity(track.segments().len());
+        for s in track.segments() {
+            let q = s.length() / spacing;
+            if q.is_nan() || q >= max as f64 {
+                return Err(too_many);
+            }
+            intervals.push(interval_count(s.length(), spacing));
+        }
+        let mut first_node = Vec::with_capacity(intervals.len() + 1);
+        let mut total: u64 = 0;
+        for &n in &intervals {
+            first_node.push(total as usize);
+            total += n as u64;
+            if total >= max {
+                return Err(too_many);
+            }
+        }
+        first_node.push(total as usize + 1);
+        Ok(Mesh {
             track,
             intervals,
             first_node,
-        }
+        })
     }
 
     /// The track being meshed.
@@ -199,6 +236,31 @@ impl<'a> Mesh<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::input::{track_of, Settings, TablePoint};
+
+    fn point(s: f64, curvature: f64) -> TablePoint {
+        TablePoint {
+            s,
+            curvature,
+            superelevation: 0.0,
+            theta: 0.0,
+            origin: Default::default(),
+        }
+    }
+
+    #[test]
+    fn bad_tables_and_spacings_are_errors_not_panics() {
+        let one = track_of(&[point(0.0, 0.0)], Settings::default()).unwrap_err();
+        assert!(one.to_string().contains("at least two points"), "{one}");
+        let track = track_of(&[point(0.0, 0.0), point(100.0, 0.01)], Settings::default()).unwrap();
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = Mesh::try_new(&track, bad).unwrap_err();
+            assert!(matches!(e, MeshError::Spacing(_)), "{e}");
+        }
+        let e = Mesh::try_new(&track, 1e-12).unwrap_err();
+        assert!(matches!(e, MeshError::TooManyNodes { .. }), "{e}");
+        assert_eq!(Mesh::try_new(&track, 1.0).unwrap().len(), 101);
+    }
 
     #[test]
     fn interval_count_is_ceil_with_rounding_tolerance() {

@@ -236,26 +236,166 @@ pub fn aligned<const N: usize>(rows: &[[String; N]]) -> String {
     text
 }
 
-/// A short table of the joints for the terminal: kinds on each side and the
-/// jumps of φ_frenet, C_V, τ_frenet and the balance speeds.
-pub fn summary(joints: &[JointRow]) -> String {
+/// How many joints a terminal summary shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointLimit {
+    /// Every joint, in order.
+    All,
+    /// At most this many per cause (see [`cause`]), the worst of each.
+    Worst(usize),
+}
+
+impl std::str::FromStr for JointLimit {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text.trim() {
+            "all" => Ok(JointLimit::All),
+            t => t
+                .parse::<usize>()
+                .map(JointLimit::Worst)
+                .map_err(|_| format!("`{text}`: expected a count of joints or `all`")),
+        }
+    }
+}
+
+/// What changes at a joint: `horizontal` (the kind, C_H or its slope),
+/// `vertical` (C_V), `cant` (φ_t or its slope), joined by `+`; `none` where
+/// a breakpoint changes nothing. From the values, not from which columns a
+/// table row gives: a row of a plain table is a breakpoint of all three.
+pub fn cause(j: &JointRow) -> String {
+    let jumps = |name: &str| {
+        let (l, r) = (j.value(name, 0), j.value(name, 1));
+        match (l, r) {
+            (Some(l), Some(r)) => (r - l).abs() > 1e-12 * l.abs().max(r.abs()),
+            _ => false,
+        }
+    };
+    let changed = Changed {
+        horizontal: j.left_kind != j.right_kind || jumps("c_h") || jumps("c_h_rate"),
+        vertical: jumps("c_v"),
+        cant: jumps("phi_linear") || jumps("phi_linear_rate"),
+    };
+    match changed.name() {
+        name if name.is_empty() => "none".to_string(),
+        name => name,
+    }
+}
+
+/// Whether φ_frenet jumps at `j` only because the Frenet frame turns
+/// vertical: a tangent on both sides (C_H = 0 throughout), so φ_frenet =
+/// atan(−C_V / 0) is ±π/2 or 0 by the sign of C_V alone (SPEC section 2), and
+/// no horizontal transition shape can change it.
+pub fn frenet_turns_vertical(j: &JointRow) -> bool {
+    j.left_kind == SegmentKind::Tangent
+        && j.right_kind == SegmentKind::Tangent
+        && j.value("phi_frenet", 2)
+            .is_some_and(|d| (d.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-9)
+}
+
+/// How bad a joint is, for picking the worst: |Δφ_frenet|, then |Δτ_frenet|,
+/// then |Δv_track| (larger is worse; undefined counts as 0).
+fn severity(j: &JointRow) -> [f64; 3] {
+    ["phi_frenet", "tau_frenet", "balance_speed_track"].map(|n| j.value(n, 2).map_or(0.0, f64::abs))
+}
+
+/// An arc length for people: to the millimetre, without trailing zeros.
+fn station_text(s: f64) -> String {
+    let text = format!("{s:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" => "0".to_string(),
+        t => t.to_string(),
+    }
+}
+
+/// A short table of the joints for the terminal: kinds on each side, what
+/// changes there, and the jumps of φ_frenet, C_V, τ_frenet and the balance
+/// speeds, at four significant digits. With [`JointLimit::Worst`] and more
+/// joints than that, each cause gets its own table of its worst joints (in
+/// order of s), so that joints where only the profile changes — where the
+/// Frenet bank angle jumps by π/2 — do not crowd out the spiral joints.
+pub fn summary(joints: &[JointRow], limit: JointLimit) -> String {
+    let mut text = String::new();
+    if joints.is_empty() {
+        text.push_str("(no joints: the table has a single segment)\n");
+        return text;
+    }
+    match limit {
+        JointLimit::Worst(n) if joints.len() > n => {
+            let mut causes: Vec<String> = joints.iter().map(cause).collect();
+            causes.sort();
+            causes.dedup();
+            // Joints that change the plan or the cant first: they are what transitions are for.
+            causes.sort_by_key(|c| (!c.contains("horizontal"), !c.contains("cant"), c.clone()));
+            for c in causes {
+                let mut group: Vec<&JointRow> = joints.iter().filter(|j| cause(j) == c).collect();
+                let count = group.len();
+                group.sort_by(|a, b| {
+                    severity(b)
+                        .partial_cmp(&severity(a))
+                        .unwrap_or(std::cmp::Ordering::Equal)
+                });
+                group.truncate(n);
+                group.sort_by(|a, b| a.s.total_cmp(&b.s));
+                let shown = match group.len() {
+                    k if k == count => format!("{count} {}", plural(count, "joint", "joints")),
+                    k => format!(
+                        "{count} joints, the {k} worst by |Δφ_frenet|, |Δτ_frenet|, |Δv_track|"
+                    ),
+                };
+                text.push_str(&format!("{c} changes: {shown}\n"));
+                text.push_str(&table(&group));
+                text.push('\n');
+            }
+            text.push_str(&format!(
+                "{} joints in all; every one: --joints all, or the joints file\n",
+                joints.len()
+            ));
+        }
+        _ => text.push_str(&table(&joints.iter().collect::<Vec<_>>())),
+    }
+    let flips = joints.iter().filter(|j| frenet_turns_vertical(j)).count();
+    if flips > 0 {
+        text.push_str(&format!(
+            "note: {flips} {} a tangent on both sides where C_V changes (a vertical curve \
+             on straight track): φ_frenet jumps by π/2 there because the Frenet frame turns \
+             vertical (SPEC section 2), not because of the horizontal geometry\n",
+            plural(flips, "joint has", "joints have"),
+        ));
+    }
+    text
+}
+
+/// `one` or `many`, by `n`.
+pub fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
+    if n == 1 {
+        one
+    } else {
+        many
+    }
+}
+
+/// The rows of `joints` as an aligned table with a header.
+fn table(joints: &[&JointRow]) -> String {
     let jump = |j: &JointRow, name: &str| human(j.value(name, 2));
     let header = [
         "joint",
         "s [m]",
         "left → right",
+        "changes",
         "Δφ_frenet [rad]",
         "ΔC_V [1/m]",
         "Δτ_frenet [1/m]",
         "Δv_frenet [m/s]",
         "Δv_track [m/s]",
     ];
-    let mut rows: Vec<[String; 8]> = vec![header.map(String::from)];
+    let mut rows: Vec<[String; 9]> = vec![header.map(String::from)];
     for j in joints {
         rows.push([
             j.index.to_string(),
-            crate::number::format_f64(j.s),
+            station_text(j.s),
             format!("{} → {}", j.left_kind.name(), j.right_kind.name()),
+            cause(j),
             jump(j, "phi_frenet"),
             jump(j, "c_v"),
             jump(j, "tau_frenet"),
@@ -263,9 +403,144 @@ pub fn summary(joints: &[JointRow]) -> String {
             jump(j, "balance_speed_track"),
         ]);
     }
-    let mut text = aligned(&rows);
-    if joints.is_empty() {
-        text.push_str("(no joints: the table has a single segment)\n");
+    aligned(&rows)
+}
+
+/// What a build should tell its user about the track, beyond errors: the
+/// segments whose cant leans the vehicle out of the curve (C_H and the cant e
+/// of opposite signs somewhere in the segment), where the track's balance
+/// speed is negative — legal, but almost always a sign error in the table.
+pub fn warnings(track: &Track) -> Vec<String> {
+    let mut out = Vec::new();
+    for seg in track.segments() {
+        // The shapes are monotone between breakpoints, so the ends and the middle show a sign change.
+        let opposes = [0.0, 0.5, 1.0].iter().any(|&f| {
+            let t = f * seg.length();
+            let (c_h, e) = (seg.c_h_at(t), seg.cant_at(t));
+            c_h * e < 0.0
+        });
+        if opposes {
+            out.push(format!(
+                "segment {} (s = {} … {} m, {}): the cant opposes the curvature \
+                 (C_H and the superelevation have opposite signs), so the track's balance speed is negative there; \
+                 expected the outer rail raised — check the sign of the superelevation",
+                seg.index + 1,
+                station_text(seg.s_start),
+                station_text(seg.s_end),
+                seg.kind.name(),
+            ));
+        }
     }
-    text
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::{csv::parse_rows, Settings, TrackInput, Units};
+    use std::path::Path;
+
+    fn track(csv: &str) -> Track {
+        let path = Path::new("t.csv");
+        let rows = parse_rows(path, csv, &Units::default()).unwrap();
+        TrackInput::from_rows("t", path, rows, Settings::default())
+            .unwrap()
+            .track()
+    }
+
+    /// A vertical curve on straight track (joints 1, 2), then a spiral into a
+    /// curve (3, 4), the spiral on a vertical curve of its own.
+    const GRADE_THEN_CURVE: &str = "s,curvature,superelevation,theta\n\
+        0,0,0,0\n100,0,0,0\n200,0,0,0.01\n300,0,0,0.01\n360,0.002,0.08,0.02\n500,0.002,0.08,0.02\n";
+
+    fn rows(csv: &str) -> Vec<JointRow> {
+        joints(&track(csv)).iter().map(Joint::row).collect()
+    }
+
+    /// The joint rows of a summary: the lines that start with a joint number.
+    fn data_rows(text: &str) -> usize {
+        text.lines()
+            .filter(|l| l.starts_with(|c: char| c.is_ascii_digit()) && l.contains(" → "))
+            .count()
+    }
+
+    #[test]
+    fn causes_come_from_what_changes_not_from_the_columns_given() {
+        let j = rows(GRADE_THEN_CURVE);
+        let causes: Vec<String> = j.iter().map(cause).collect();
+        assert_eq!(
+            causes,
+            [
+                "vertical",
+                "vertical",
+                "horizontal+vertical+cant",
+                "horizontal+vertical+cant"
+            ]
+        );
+        assert!(frenet_turns_vertical(&j[0]) && frenet_turns_vertical(&j[1]));
+        assert!(!frenet_turns_vertical(&j[2]));
+    }
+
+    #[test]
+    fn a_short_summary_keeps_the_worst_of_each_cause() {
+        let j = rows(GRADE_THEN_CURVE);
+        let all = summary(&j, JointLimit::All);
+        assert_eq!(data_rows(&all), 4, "{all}");
+        assert!(
+            all.contains("note: 2 joints have a tangent on both sides"),
+            "{all}"
+        );
+        let short = summary(&j, JointLimit::Worst(1));
+        // The spiral joints come first, in their own table, not crowded out by the π/2 jumps.
+        let first = short.lines().next().unwrap();
+        assert_eq!(
+            first,
+            "horizontal+vertical+cant changes: 2 joints, the 1 worst by |Δφ_frenet|, |Δτ_frenet|, |Δv_track|"
+        );
+        assert!(
+            short.contains("vertical changes: 2 joints, the 1 worst"),
+            "{short}"
+        );
+        assert_eq!(data_rows(&short), 2, "{short}");
+        assert!(short.contains("4 joints in all"), "{short}");
+        assert_eq!("all".parse(), Ok(JointLimit::All));
+        assert_eq!("3".parse(), Ok(JointLimit::Worst(3)));
+        assert!("x".parse::<JointLimit>().is_err());
+    }
+
+    #[test]
+    fn convert_worst_frenet_joint_is_not_a_vertical_curve_on_straight_track() {
+        let j = rows(GRADE_THEN_CURVE);
+        let w = crate::convert::worst_joint(&j, "phi_frenet").unwrap();
+        assert!(!w.frenet_vertical && w.index >= 3, "{w:?}");
+        // C_V is not a Frenet quantity: the grade changes may be its worst.
+        let v = crate::convert::worst_joint(&j, "c_v").unwrap();
+        assert!(!v.frenet_vertical);
+        let only_grades = rows(
+            "s,curvature,superelevation,theta\n0,0,0,0\n100,0,0,0\n200,0,0,0.01\n300,0,0,0.01\n",
+        );
+        let w = crate::convert::worst_joint(&only_grades, "phi_frenet").unwrap();
+        assert!(w.frenet_vertical, "{w:?}");
+    }
+
+    #[test]
+    fn cant_against_the_curve_is_warned_with_its_segment() {
+        let t = track("s,curvature,superelevation\n0,0,0\n30,0.01,-0.1\n60,0.01,-0.1\n");
+        let w = warnings(&t);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(
+            w[0].starts_with("segment 1 (s = 0 … 30 m, spiral)"),
+            "{}",
+            w[0]
+        );
+        assert!(
+            w[1].starts_with("segment 2 (s = 30 … 60 m, curve)"),
+            "{}",
+            w[1]
+        );
+        assert!(warnings(&track(
+            "s,curvature,superelevation\n0,0,0\n30,0.01,0.1\n60,0.01,0.1\n"
+        ))
+        .is_empty());
+    }
 }

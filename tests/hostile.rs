@@ -617,7 +617,8 @@ fn damaged_but_crc_valid_mcap_files_are_refused() {
             .assert()
             .code(2)
             .stderr(predicate::str::contains(message));
-        assert!(files_in(&out).is_empty(), "{name}: {:?}", files_in(&out));
+        // Nothing written, not even the folder the run would have made.
+        assert!(!out.exists(), "{name}: {:?}", files_in(&out));
     }
     // The file rewritten unchanged still exports: the checks are not the rewriting.
     let same = dir.path().join("same.mcap");

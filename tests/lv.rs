@@ -415,7 +415,7 @@ fn criteria_reports_each_exceedance_and_fails_on_violation() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains(
-            "fra_5ft: 1 exceedances, 0 violations",
+            "fra_5ft: 1 exceedance, 0 violations",
         ));
     let (h, rows) = parse_csv(&String::from_utf8(out.get_output().stdout.clone()).unwrap());
     let names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();

@@ -9,6 +9,8 @@ use trackprep::build::{build, Format, OutputOptions};
 use trackprep::input::{Location, SettingsOverride, TablePoint};
 use trackprep::output::mcap::Compression;
 
+mod util;
+
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("data")
@@ -39,12 +41,12 @@ fn build_both(input: &Path, out: &Path, compression: &str) {
 /// The Python reader's view of a file (tests/read_mcap.py).
 fn python_view(mcap: &Path, nodes: usize) -> serde_json::Value {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = std::process::Command::new("python3")
+    let out = std::process::Command::new(util::python())
         .arg(script)
         .arg(mcap)
         .arg(nodes.to_string())
         .output()
-        .expect("python3 runs (the mcap and jsonschema packages are installed by .ci/run)");
+        .expect("the tests' Python runs");
     assert!(
         out.status.success(),
         "python reader failed: {}",

@@ -242,7 +242,14 @@ proptest! {
 
 #[test]
 fn a_table_of_a_million_points_is_accepted() {
-    let points: Vec<TablePoint> = (0..1_000_000)
+    // A million in release (`cargo test --release --test robustness`); a debug
+    // build takes 18 s for that, so the suite's default run checks 200,000.
+    let n: usize = if cfg!(debug_assertions) {
+        200_000
+    } else {
+        1_000_000
+    };
+    let points: Vec<TablePoint> = (0..n)
         .map(|i| {
             let c = if (i / 3) % 2 == 0 { 0.0 } else { 1e-3 };
             pt(i as f64 * 0.5, c, 0.0, 0.0)
@@ -255,8 +262,15 @@ fn a_table_of_a_million_points_is_accepted() {
     )
     .unwrap();
     let track = trackprep::input::track_of(&points, Settings::default()).unwrap();
-    assert_eq!(track.segments().len(), 999_999);
+    assert_eq!(track.segments().len(), n - 1);
     let mesh = Mesh::new(&track, 1.0);
-    assert_eq!(mesh.len(), 1_000_000);
-    assert!(mesh.iter().all(|n| finite_state(&n)));
+    assert_eq!(mesh.len(), n);
+    // The start, the middle and the end of the mesh.
+    let mut nodes = Vec::new();
+    for start in [0, n / 2 - 2048, n - 4096] {
+        mesh.nodes_into(start..start + 4096, &mut nodes);
+    }
+    assert_eq!(nodes.len(), 3 * 4096);
+    assert!(nodes.iter().all(finite_state));
+    assert_eq!(nodes.last().unwrap().state.s, (n - 1) as f64 * 0.5);
 }

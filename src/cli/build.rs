@@ -1,8 +1,8 @@
 //! `trackprep build`: one track, one command.
 
 use super::{OutputArgs, SettingsArgs};
-use crate::build::build;
-use crate::report::summary;
+use crate::build::{build_with_progress, Progress};
+use crate::report::{summary, warnings, JointLimit};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,7 +30,11 @@ pub struct BuildArgs {
     /// Output formats.
     #[command(flatten)]
     pub output: OutputArgs,
-    /// Print nothing on success.
+    /// Joints the summary shows: `all`, or at most N per cause (what changes
+    /// there: horizontal, vertical, cant), the worst of each.
+    #[arg(long, value_name = "N|all", default_value = "10")]
+    pub joints: JointLimit,
+    /// Print no summary and no progress bar (warnings and errors still go to standard error).
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -39,7 +43,27 @@ pub struct BuildArgs {
 pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
     let overrides = args.settings.overrides();
     let output = args.output.options();
-    let outcome = build(&args.input, &overrides, args.out.as_deref(), &output)?;
+    // indicatif draws only on a terminal; `-q` or a pipe shows nothing.
+    let bar = match args.quiet {
+        true => indicatif::ProgressBar::hidden(),
+        false => progress_bar(),
+    };
+    let report = |p: Progress| {
+        bar.set_length(p.total);
+        bar.set_position(p.done);
+    };
+    let outcome = build_with_progress(
+        &args.input,
+        &overrides,
+        args.out.as_deref(),
+        &output,
+        &report,
+    );
+    bar.finish_and_clear();
+    let outcome = outcome?;
+    for warning in warnings(&outcome.input.track()) {
+        note!("trackprep: warning: {}: {warning}", outcome.input.name);
+    }
     if !args.quiet {
         let settings = &outcome.input.settings;
         let mut text = format!(
@@ -54,8 +78,28 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
             text.push_str(&format!("wrote {}\n", path.display()));
         }
         text.push('\n');
-        text.push_str(&summary(&outcome.joints));
+        text.push_str(&summary(&outcome.joints, args.joints));
         super::print_out(text)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The bar of a long build on a terminal: nodes written, rate and time left.
+fn progress_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {human_pos}/{human_len} nodes, {rate}, {eta} left",
+        )
+        .map(|style| {
+            style.with_key(
+                "rate",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.1} M nodes/s", state.per_sec() / 1e6);
+                },
+            )
+        })
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }

@@ -170,16 +170,19 @@ pub struct ClimbArgs {
     /// estimate flags.
     #[arg(long, value_name = "M")]
     pub flange_height: f64,
-    /// Time T [s] the prescribed climb takes to rise --flange-height.
+    /// Time T [s] the prescribed climb takes to rise --flange-height; required
+    /// for a prescribed climb (without --accelerations).
     #[arg(long, value_name = "S", required_unless_present = "accelerations")]
     pub climb_time: Option<f64>,
     /// Shape of the prescribed climb.
     #[arg(long, value_enum, default_value_t = ProfileArg::Cubic)]
     pub profile: ProfileArg,
-    /// Vertical wheel load V [N] for the forces of the prescribed climb.
+    /// Vertical wheel load V [N] for the forces of the prescribed climb;
+    /// required for a prescribed climb (without --accelerations).
     #[arg(long, value_name = "N", required_unless_present = "accelerations")]
     pub wheel_load: Option<f64>,
-    /// Wheel mass m^w [kg] for the inertia of the prescribed climb.
+    /// Wheel mass m^w [kg] for the inertia of the prescribed climb; required
+    /// for a prescribed climb (without --accelerations).
     #[arg(long, value_name = "KG", required_unless_present = "accelerations")]
     pub wheel_mass: Option<f64>,
     /// Number of time steps over the prescribed climb (samples = steps + 1).
@@ -620,8 +623,11 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
     let reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
     emit(args.out.as_deref(), &out, &reads)?;
     note!(
-        "climb: prescribed {:?} rise of {} m in {} s; Nadal L/V {} (P2-12)",
-        climb.profile,
+        "climb: prescribed {} rise of {} m in {} s; Nadal L/V {} (P2-12)",
+        args.profile.to_possible_value().map_or_else(
+            || format!("{:?}", climb.profile),
+            |v| v.get_name().to_string()
+        ),
         format_f64(climb.flange_height),
         format_f64(climb.climb_time),
         format_f64(nadal_lv)
@@ -814,10 +820,12 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
             .collect();
         let violations = of.iter().filter(|e| e.violation).count();
         note!(
-            "criteria: {}: {} exceedances, {} violations",
+            "criteria: {}: {} {}, {} {}",
             c.name(),
             of.len(),
-            violations
+            crate::report::plural(of.len(), "exceedance", "exceedances"),
+            violations,
+            crate::report::plural(violations, "violation", "violations"),
         );
     }
     Ok(ExitCode::from(if eval.any_violation() {

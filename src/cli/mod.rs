@@ -14,6 +14,7 @@ pub mod export;
 pub mod inspect;
 pub mod lv;
 pub mod plot;
+pub mod shell;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -54,6 +55,10 @@ pub enum Command {
     Climb(lv::ClimbArgs),
     /// Derailment criteria (Nadal, Weinstock, time-duration, distance) over measured L and V.
     Criteria(lv::CriteriaArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(shell::CompletionsArgs),
+    /// Print the man page of trackprep, or of one of its commands, as roff.
+    Man(shell::ManArgs),
 }
 
 /// The track settings a command line may override (SPEC section 1), shared by `build` and `convert`.
@@ -156,7 +161,8 @@ pub(crate) fn note(line: impl std::fmt::Display) {
 }
 
 /// Writes a one-file result: to `out` (atomically, as a one-file output set
-/// that must not replace any of `reads`), or to standard output.
+/// that must not replace any of `reads`), or to standard output when `out`
+/// is absent or `-`.
 pub(crate) fn emit(
     out: Option<&std::path::Path>,
     bytes: &[u8],
@@ -164,7 +170,7 @@ pub(crate) fn emit(
 ) -> Result<(), crate::Error> {
     use crate::output::{Inputs, OutputLock, OutputSet};
     match out {
-        Some(path) => {
+        Some(path) if !crate::input::file::is_stdin(path) => {
             let dir = path.parent().unwrap_or(std::path::Path::new(""));
             let lock = OutputLock::acquire(dir)?;
             let inputs = Inputs::of(reads.iter().copied());
@@ -172,7 +178,7 @@ pub(crate) fn emit(
             set.stage_bytes(path, bytes)?;
             set.commit().map(|_| ())
         }
-        None => print_out(bytes),
+        _ => print_out(bytes),
     }
 }
 
@@ -224,6 +230,8 @@ pub fn main() -> ExitCode {
         Command::Lv(args) => lv::run_lv(args),
         Command::Climb(args) => lv::run_climb(args),
         Command::Criteria(args) => lv::run_criteria(args),
+        Command::Completions(args) => shell::run_completions(args),
+        Command::Man(args) => shell::run_man(args),
     };
     match result {
         Ok(code) => code,

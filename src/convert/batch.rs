@@ -425,7 +425,12 @@ pub fn summary(results: &[FileResult], worst: &str) -> String {
                 c.segments.to_string(),
                 format!("{:.1}", c.length),
                 c.worst.map_or("—".to_string(), |w| {
-                    format!("#{} at {:.1} m: {:+.4}", w.index, w.s, w.jump)
+                    let note = if w.frenet_vertical {
+                        " (vertical curve on straight track)"
+                    } else {
+                        ""
+                    };
+                    format!("#{} at {:.1} m: {:+.4}{note}", w.index, w.s, w.jump)
                 }),
                 "converted".to_string(),
             ],

@@ -70,6 +70,10 @@ pub struct WorstJoint {
     pub s: f64,
     /// The jump, right − left, in the quantity's unit.
     pub jump: f64,
+    /// Whether the joint is a vertical curve on straight track, where a
+    /// Frenet quantity jumps whatever the horizontal geometry
+    /// ([`crate::report::frenet_turns_vertical`]); chosen only where every joint is one.
+    pub frenet_vertical: bool,
 }
 
 /// A converted file.
@@ -206,7 +210,7 @@ pub fn convert_file(
     let table_path = set.path(&format!("{}.table.csv", input.name));
     set.check(&table_path).map_err(fail)?;
     let text = table_text(path, source, &input.rows, fit.as_ref());
-    let outcome = stage_build(input, &mut set, &options.output).map_err(fail)?;
+    let outcome = stage_build(input, &mut set, &options.output, &|_| {}).map_err(fail)?;
     set.stage_bytes(&table_path, text.as_bytes())
         .map_err(fail)?;
     let written = set.commit().map_err(fail)?;
@@ -222,18 +226,33 @@ pub fn convert_file(
     ))
 }
 
+/// The report quantities that come from the Frenet frame, which turns
+/// vertical on straight track wherever C_V ≠ 0.
+const FRENET_QUANTITIES: [&str; 4] = ["phi_frenet", "tau_frenet", "n_z", "balance_speed_frenet"];
+
 /// The joint with the largest |jump| of `quantity`; the first of equals.
+/// For a Frenet quantity, vertical curves on straight track (a π/2 jump of
+/// φ_frenet at each) would hide every spiral joint, so they count only
+/// where the track has no other joint.
 pub fn worst_joint(joints: &[JointRow], quantity: &str) -> Option<WorstJoint> {
+    let frenet = FRENET_QUANTITIES.contains(&quantity);
     let mut worst: Option<WorstJoint> = None;
     for j in joints {
         let Some(jump) = j.value(quantity, 2) else {
             continue;
         };
-        if worst.is_none_or(|w| jump.abs() > w.jump.abs()) {
+        let frenet_vertical = frenet && crate::report::frenet_turns_vertical(j);
+        let better = match worst {
+            None => true,
+            Some(w) if w.frenet_vertical != frenet_vertical => w.frenet_vertical,
+            Some(w) => jump.abs() > w.jump.abs(),
+        };
+        if better {
             worst = Some(WorstJoint {
                 index: j.index,
                 s: j.s,
                 jump,
+                frenet_vertical,
             });
         }
     }

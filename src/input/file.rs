@@ -14,11 +14,43 @@ pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 /// Longest line accepted in a CSV input [bytes]; a segment-table row is under 200.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
-/// Opens `path` for reading: a regular file, a pipe or a socket; a folder or a
-/// device is refused with a message naming it.
+/// The path that stands for standard input (`cat t.csv | trackprep build -`).
+pub const STDIN: &str = "-";
+
+/// Whether `path` stands for standard input.
+pub fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == STDIN
+}
+
+/// How messages name `path`: `<standard input>` for [`STDIN`], else the path.
+pub fn display_name(path: &Path) -> std::borrow::Cow<'_, str> {
+    if is_stdin(path) {
+        "<standard input>".into()
+    } else {
+        path.to_string_lossy()
+    }
+}
+
+/// Opens `path` for reading: a regular file, a pipe or a socket ([`STDIN`]
+/// is standard input, unless it is a terminal); a folder or a device is
+/// refused with a message naming it.
 pub fn open_input(path: &Path) -> Result<File, Error> {
-    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = if is_stdin(path) {
+        stdin_file()?
+    } else {
+        File::open(path).map_err(|e| Error::io(path, e))?
+    };
     let kind = file.metadata().map_err(|e| Error::io(path, e))?.file_type();
+    if is_stdin(path) && std::io::IsTerminal::is_terminal(&file) {
+        return Err(InputError::new(
+            path,
+            0,
+            0,
+            "is a terminal: `-` reads the input from a pipe or a redirect \
+             (`cat t.csv | trackprep build -`, `trackprep build - < t.csv`)",
+        )
+        .into());
+    }
     if kind.is_dir() {
         return Err(InputError::new(path, 0, 0, "is a folder: expected a file").into());
     }
@@ -36,6 +68,25 @@ pub fn open_input(path: &Path) -> Result<File, Error> {
         }
     }
     Ok(file)
+}
+
+/// Standard input as a [`File`] (a duplicate of descriptor 0), so that it is
+/// read through the same limits as any input file.
+#[cfg(unix)]
+fn stdin_file() -> Result<File, Error> {
+    use std::os::fd::AsFd;
+    let fd = io::stdin()
+        .as_fd()
+        .try_clone_to_owned()
+        .map_err(|e| Error::io(Path::new(STDIN), e))?;
+    Ok(File::from(fd))
+}
+
+#[cfg(not(unix))]
+fn stdin_file() -> Result<File, Error> {
+    Err(Error::Usage(
+        "`-` (standard input) is read on Unix systems only: give a file".into(),
+    ))
 }
 
 /// A reader that fails, instead of reading on, once more than `limit` bytes came through.
@@ -115,8 +166,21 @@ pub fn open_capped(path: &Path) -> Result<Capped<File>, Error> {
 
 /// Reads a whole input file as text, within [`MAX_INPUT_BYTES`] and with no
 /// line longer than [`MAX_LINE_BYTES`]; a file that is not UTF-8 is an input
-/// error naming the line and column, not an I/O error.
+/// error naming the line and column, not an I/O error. Standard input
+/// ([`STDIN`]) is read once; a second call gives the same text.
 pub fn read_text(path: &Path) -> Result<String, Error> {
+    if is_stdin(path) {
+        static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+        if let Some(text) = TEXT.get() {
+            return Ok(text.clone());
+        }
+        let text = read_text_once(path)?;
+        return Ok(TEXT.get_or_init(|| text).clone());
+    }
+    read_text_once(path)
+}
+
+fn read_text_once(path: &Path) -> Result<String, Error> {
     let mut bytes = Vec::new();
     open_capped(path)?
         .read_to_end(&mut bytes)

@@ -422,11 +422,16 @@ pub fn track_of(
 ///
 /// `overrides` replace the file's settings before validation.
 pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInput, Error> {
-    let is_toml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let is_toml = match file::is_stdin(path) {
+        true => looks_like_toml(&read_text(path)?),
+        false => {
+            check_track_extension(path)?;
+            path.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+        }
+    };
     let (points_path, rows, settings, locations) = if is_toml {
-        let parsed = toml::read_toml(path)?;
+        let parsed = toml::parse_toml(path, &read_text(path)?)?;
         (
             parsed.points_path,
             parsed.rows,
@@ -457,10 +462,13 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
     }
     validate::check_rows(&points_path, &rows, &settings)?;
     let alignment = table::alignment(&points_path, &rows, &settings)?;
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "track".to_string());
+    let name = match file::is_stdin(path) {
+        true => "stdin".to_string(),
+        false => path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "track".to_string()),
+    };
     Ok(TrackInput {
         name,
         path: path.to_path_buf(),
@@ -469,6 +477,64 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
         settings,
         alignment,
     })
+}
+
+/// Whether a track input read from standard input is TOML rather than CSV:
+/// its first line that is neither blank nor a comment is a `[table]` header
+/// or a `key = value` pair, which no segment-table header is.
+fn looks_like_toml(text: &str) -> bool {
+    let Some(first) = text
+        .lines()
+        .map(|l| l.trim_start_matches('\u{feff}').trim())
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+    else {
+        return false;
+    };
+    first.starts_with('[')
+        || first.split_once('=').is_some_and(|(key, _)| {
+            let key = key.trim();
+            !key.is_empty()
+                && key
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"'))
+        })
+}
+
+/// The file kinds trackprep writes or knows that are not track inputs, by
+/// extension, with the command that reads each: a clear refusal instead of
+/// "unknown column" or "not UTF-8 text".
+const NOT_TRACK_INPUTS: [(&str, &str); 6] = [
+    (
+        "mcap",
+        "an MCAP file: `trackprep export` turns it back into CSV; inspect, diff and plot read it",
+    ),
+    ("json", "a JSON file"),
+    ("parquet", "a Parquet file"),
+    ("png", "an image"),
+    ("svg", "an image"),
+    ("zip", "an archive"),
+];
+
+/// Refuses a file whose extension says it is not a track input.
+fn check_track_extension(path: &Path) -> Result<(), Error> {
+    let Some(ext) = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+    else {
+        return Ok(());
+    };
+    match NOT_TRACK_INPUTS.iter().find(|(e, _)| *e == ext) {
+        Some((_, what)) => Err(InputError::new(
+            path,
+            0,
+            0,
+            format!(
+                "is {what}: expected a track input, a CSV segment table (.csv) or a TOML track file (.toml)"
+            ),
+        )
+        .into()),
+        None => Ok(()),
+    }
 }
 
 /// Where each line of a text starts, for many byte offset → line and column

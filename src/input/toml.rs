@@ -115,7 +115,8 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
     };
     let file: TrackFile = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        at(span, e.message().trim().to_string())
+        let message = syntax_message(e.message().trim(), text, span.clone());
+        at(span, message)
     })?;
     let settings = settings_from(&file.settings, &at)?;
     let setting_locations = setting_locations(&file.settings, &lines);
@@ -195,6 +196,53 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<ParsedToml, Error> {
         settings,
         setting_locations,
     })
+}
+
+/// The TOML parser's message made to say what it found and what a track file
+/// expects: "invalid float, expected nothing" becomes "`0.15m` is not a
+/// number: expected a number such as 0.15 …".
+fn syntax_message(message: &str, text: &str, span: std::ops::Range<usize>) -> String {
+    // The value the parser stopped in: from the span's line start after `=` to the end of the line.
+    let line_start = text[..span.start.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let line_end = text[line_start..]
+        .find('\n')
+        .map_or(text.len(), |i| line_start + i);
+    let line = &text[line_start..line_end];
+    let value = line
+        .split_once('=')
+        .map_or(line, |(_, v)| v)
+        .split('#')
+        .next()
+        .unwrap_or("")
+        .trim();
+    let base = message.trim_end_matches(", expected nothing");
+    if base.starts_with("invalid float")
+        || base.starts_with("invalid exponent")
+        || base.starts_with("invalid number")
+        || base.starts_with("invalid integer")
+    {
+        return format!(
+            "`{value}` is not a number: expected a number such as 0.15 or 1e-3 \
+             (a unit goes in [units], not after the value)"
+        );
+    }
+    if base.starts_with("string values must be quoted") {
+        return match value.is_empty() {
+            true => "no value after `=`: expected a number, or text in quotes".to_string(),
+            false => format!("`{value}` is not a TOML value: expected a number, or text in quotes"),
+        };
+    }
+    if let Some(rest) = base.strip_prefix("invalid type: ") {
+        // A value of the wrong kind, in serde's words ("string \"1\", expected f64").
+        let rest = rest
+            .replace("expected f64", "expected a number")
+            .replace("expected a sequence", "expected a list [ … ]");
+        return format!("wrong kind of value: {rest}");
+    }
+    let message = message.replace(", expected nothing", "");
+    format!("TOML syntax: {message}")
 }
 
 /// Where each setting given in `[settings]` is.

@@ -54,6 +54,15 @@ pub struct WriteStats {
 /// parallel, a few at a time, and written in order, so memory stays bounded
 /// whatever the node count and the bytes do not depend on the thread count.
 pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStats> {
+    write_nodes_with_progress(mesh, out, &|_| {})
+}
+
+/// [`write_nodes`], calling `progress` with the number of rows written so far after each chunk.
+pub fn write_nodes_with_progress(
+    mesh: &Mesh<'_>,
+    out: &mut dyn Write,
+    progress: &(dyn Fn(u64) + Sync),
+) -> io::Result<WriteStats> {
     let mut stats = WriteStats::default();
     let header = node_header();
     out.write_all(header.as_bytes())?;
@@ -79,6 +88,7 @@ pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStat
             stats.bytes += text.len() as u64;
             stats.rows += range.len();
         }
+        progress(stats.rows as u64);
     }
     Ok(stats)
 }

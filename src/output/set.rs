@@ -28,6 +28,18 @@ pub type TempWriter = BufWriter<NamedTempFile>;
 pub struct OutputLock {
     dir: PathBuf,
     _handle: File,
+    /// The folder this run created, removed again if the run leaves it empty.
+    created: Option<PathBuf>,
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        // A failed run leaves no empty `--out` folder behind; `remove_dir`
+        // refuses a folder that holds anything, so written files are safe.
+        if let Some(dir) = &self.created {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
 }
 
 impl OutputLock {
@@ -39,15 +51,32 @@ impl OutputLock {
         } else {
             dir
         };
+        if crate::input::file::is_stdin(fs_dir) {
+            return Err(Error::Usage(
+                "--out -: this command writes a set of files, so its output must be a folder, \
+                 not standard output (leave --out out to write beside the input)"
+                    .into(),
+            ));
+        }
+        let mut created = None;
         match std::fs::metadata(fs_dir) {
             Ok(m) if !m.is_dir() => {
                 return Err(Error::Usage(format!(
-                    "{}: is not a folder: the output folder must be a folder (or a path that does not exist yet)",
+                    "{}: exists and is not a folder: the output folder (--out) must be a folder, \
+                     or a path that does not exist yet",
                     fs_dir.display()
                 )))
             }
             Ok(_) => {}
-            Err(_) => std::fs::create_dir_all(fs_dir).map_err(|e| Error::io(fs_dir, e))?,
+            Err(_) => {
+                std::fs::create_dir_all(fs_dir).map_err(|e| {
+                    Error::Usage(format!(
+                        "{}: cannot create the output folder: {e}",
+                        fs_dir.display()
+                    ))
+                })?;
+                created = Some(fs_dir.to_path_buf());
+            }
         }
         let handle = lock_handle(fs_dir)?;
         match handle.try_lock() {
@@ -65,6 +94,7 @@ impl OutputLock {
         Ok(OutputLock {
             dir: dir.to_path_buf(),
             _handle: handle,
+            created,
         })
     }
 

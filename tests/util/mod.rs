@@ -60,3 +60,56 @@ pub fn stderr(output: &std::process::Output) -> String {
 /// The first reference example as a bare CSV segment table.
 pub const TABLE1_CSV: &str = "s,curvature,superelevation,theta\n\
 0,0,0,0\n30.48,0,0,0\n45.72,0.00286,0.0381,0.005\n76.2,0.00286,0.0381,0.005\n";
+
+/// A Python interpreter with the packages of `tests/requirements.txt`: the one
+/// `TRACKPREP_PYTHON` names, else a virtual environment the tests create once
+/// under cargo's target folder (a system Python may refuse `pip install`
+/// outside one, PEP 668), so `cargo test` alone works on a fresh machine.
+pub fn python() -> PathBuf {
+    if let Some(p) = std::env::var_os("TRACKPREP_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("python-venv");
+    let python = venv.join("bin").join("python");
+    let requirements = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/requirements.txt");
+    let stamp = venv.join("requirements.txt");
+    let wanted = std::fs::read(&requirements).unwrap();
+    // Test binaries may run at once (nextest): one makes the environment, the others wait.
+    std::fs::create_dir_all(env!("CARGO_TARGET_TMPDIR")).unwrap();
+    let lock =
+        std::fs::File::create(Path::new(env!("CARGO_TARGET_TMPDIR")).join("python-venv.lock"))
+            .unwrap();
+    lock.lock().unwrap();
+    if std::fs::read(&stamp).ok().as_ref() != Some(&wanted) {
+        let run = |cmd: &mut std::process::Command, what: &str| {
+            let out = cmd.output().unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert!(
+                out.status.success(),
+                "{what} failed (on Debian/Ubuntu: apt install python3-venv; or set TRACKPREP_PYTHON \
+                 to a Python that has the packages of tests/requirements.txt):\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        };
+        run(
+            std::process::Command::new("python3")
+                .args(["-m", "venv", "--clear"])
+                .arg(&venv),
+            "python3 -m venv",
+        );
+        run(
+            std::process::Command::new(&python)
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "--quiet",
+                    "--disable-pip-version-check",
+                    "-r",
+                ])
+                .arg(&requirements),
+            "pip install -r tests/requirements.txt",
+        );
+        std::fs::write(&stamp, &wanted).unwrap();
+    }
+    python
+}

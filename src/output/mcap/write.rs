@@ -113,7 +113,8 @@ fn write_json<W: std::io::Write + std::io::Seek>(
     w.write_to_known_channel(&header, &data)
 }
 
-/// Writes the MCAP file of a build into `out` (a temporary file; `path` names it in errors).
+/// Writes the MCAP file of a build into `out` (a temporary file; `path` names
+/// it in errors), calling `progress` with the node records written so far.
 ///
 /// Node records are formatted in parallel chunk by chunk and written in
 /// order, with each joint record just before its node; memory stays bounded
@@ -126,6 +127,7 @@ pub fn write_mcap(
     compression: Compression,
     path: &Path,
     out: &mut TempWriter,
+    progress: &(dyn Fn(u64) + Sync),
 ) -> Result<McapStats, Error> {
     let err = |e| mcap_error(path, e);
     let mut w = mcap::WriteOptions::new()
@@ -260,6 +262,7 @@ pub fn write_mcap(
                 stats.nodes += 1;
                 start = end;
             }
+            progress(stats.nodes);
         }
         Ok(())
     };
