@@ -13,6 +13,8 @@ use trackprep::plot::{
     render_png, render_svg, FigureId, PanelFrame, PlotData, RenderOptions, Theme,
 };
 
+mod util;
+
 const FIGURES: [&str; 8] = [
     "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "plan", "profile",
 ];
@@ -690,4 +692,262 @@ fn a_damaged_joints_report_beside_a_node_file_is_refused() {
         .code(2)
         .stderr(predicate::str::contains("table1.joints.csv:3:2"));
     assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none());
+}
+
+#[test]
+fn by_default_images_go_to_a_plots_folder_beside_the_input_that_git_ignores() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("table1.toml");
+    std::fs::copy("data/table1.toml", &input).unwrap();
+    let plots = dir.path().join("table1.plots");
+    trackprep()
+        .arg("plot")
+        .arg(&input)
+        .args(["--only", "fig5,plan", "--format", "svg"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(format!(
+            "wrote {}",
+            plots.join("table1.fig5.svg").display()
+        )));
+    // Nothing lands beside the input but the folder.
+    assert_eq!(util::files_in(dir.path()), ["table1.plots", "table1.toml"]);
+    assert_eq!(
+        util::files_in(&plots),
+        ["table1.fig5.svg", "table1.plan.svg"]
+    );
+
+    // A node file's folder is named after its track, beside the node file.
+    trackprep()
+        .args(["build", "data/table1.toml", "--quiet", "--out"])
+        .arg(dir.path().join("out"))
+        .assert()
+        .success();
+    trackprep()
+        .arg("plot")
+        .arg(dir.path().join("out/table1.nodes.csv"))
+        .args(["--only", "fig5", "--format", "png", "--quiet"])
+        .assert()
+        .success();
+    assert_eq!(
+        util::files_in(&dir.path().join("out/table1.plots")),
+        ["table1.fig5.png"]
+    );
+
+    // --out still decides.
+    let elsewhere = dir.path().join("elsewhere");
+    trackprep()
+        .arg("plot")
+        .arg(&input)
+        .args(["--only", "fig6", "--format", "svg", "--quiet", "--out"])
+        .arg(&elsewhere)
+        .assert()
+        .success();
+    assert_eq!(util::files_in(&elsewhere), ["table1.fig6.svg"]);
+    assert!(!plots.join("table1.fig6.svg").exists());
+
+    // The repository ignores the default folders.
+    let gitignore = std::fs::read_to_string(".gitignore").unwrap();
+    assert!(gitignore.lines().any(|l| l.trim() == "*.plots/"));
+}
+
+/// A table with vertical curves on long tangents (grade changes of 0.2 % and
+/// 0.3 % over a kilometre), around a spiral–curve–spiral to R = 600 m with
+/// 0.1 m of cant: the Frenet balance speed on the tangents is about ±2000 m/s.
+fn graded_tangents(dir: &Path) -> PlotData {
+    let table = dir.join("graded.csv");
+    std::fs::write(
+        &table,
+        "s,curvature,superelevation,theta\n\
+         0,0,0,0\n\
+         1000,0,0,0.002\n\
+         1060,0.0016667,0.1,0.002\n\
+         1400,0.0016667,0.1,0.002\n\
+         1460,0,0,0.002\n\
+         2500,0,0,-0.001\n",
+    )
+    .unwrap();
+    let input = read_track(&table, &SettingsOverride::default()).unwrap();
+    PlotData::from_track("graded", &input.track(), 1.0)
+}
+
+#[test]
+fn figure_9_clips_the_frenet_speeds_of_vertical_curves_so_the_curve_speeds_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = graded_tangents(dir.path());
+    let rendered = render_svg(FigureId::Fig9, &data, &RenderOptions::default()).unwrap();
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    let frame = rendered.panels[0];
+    let (lo, hi) = frame.clipped;
+    let (lo, hi) = (lo.expect("clipped below"), hi.expect("clipped above"));
+    assert!(lo < 0.0 && hi > 0.0 && hi - lo <= 100.0, "{lo} .. {hi}");
+    // The track formula's √(g tan φ_t / C_H) ≈ 19.8 m/s on the curve is a
+    // fifth of the axis or more, not a line on the zero of a ±2000 m/s axis.
+    let (y0, y1) = frame.y_range;
+    let v_track = (9.81 * (0.1f64 / 1.5).asin().tan() / 0.0016667).sqrt();
+    assert!(y0 < 0.0 && v_track < y1);
+    assert!(v_track / (y1 - y0) > 0.2, "axis {y0} .. {y1}");
+    // The legend says so, with how far the values go (the note may wrap over lines).
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let text: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .flat_map(str::split_whitespace)
+        .collect();
+    let text = text.join(" ");
+    assert!(
+        text.contains(&format!(
+            "clipped at {lo} and +{hi} m/s; the values reach -2"
+        )),
+        "no clipping note naming the lowest Frenet speed in: {text}"
+    );
+    // The Frenet line stops at the panel's edge, and triangles mark what is beyond.
+    let blue = hex(Theme::Light.colors().palette[0]);
+    let inside_x =
+        |x: f64| x >= frame.x_pixels.0 as f64 - 0.5 && x <= frame.x_pixels.1 as f64 + 0.5;
+    for line in polylines(&svg, &blue) {
+        if line.iter().all(|&(x, _)| inside_x(x)) && line.iter().any(|&(x, y)| frame.contains(x, y))
+        {
+            for &(x, y) in &line {
+                assert!(
+                    frame.contains(x, y),
+                    "Frenet line leaves the panel at ({x}, {y})"
+                );
+            }
+        }
+    }
+    let triangles = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon"))
+        .filter(|n| {
+            n.attribute("fill")
+                .is_some_and(|f| f.eq_ignore_ascii_case(&blue))
+        })
+        .count();
+    assert!(triangles >= 2, "{triangles} off-scale marks");
+
+    // Table 1 has no such values: its axis keeps the paper's −173 m/s at the spiral's start.
+    let table1 = render_svg(FigureId::Fig9, &table1(), &RenderOptions::default()).unwrap();
+    assert_eq!(table1.panels[0].clipped, (None, None));
+    assert!(table1.panels[0].y_range.0 < -173.0);
+    assert!(!String::from_utf8(table1.bytes).unwrap().contains("clipped"));
+}
+
+/// A generated 50 km main line (tangents, spirals and curves, grade changes) at 1 m.
+fn main_line_50km(dir: &Path) -> PlotData {
+    let table = dir.join("main_line.csv");
+    let points = trackprep::synthetic::main_line(50_000.0, 7);
+    std::fs::write(&table, trackprep::synthetic::to_csv(&points)).unwrap();
+    let input = read_track(&table, &SettingsOverride::default()).unwrap();
+    PlotData::from_track("main_line", &input.track(), 1.0)
+}
+
+/// The pixel at which the plan view draws (x, y).
+fn plan_pixel(frame: &PanelFrame, (x, y): (f64, f64)) -> (f64, f64) {
+    let fx = (x - frame.x_range.0) / (frame.x_range.1 - frame.x_range.0);
+    let fy = (y - frame.y_range.0) / (frame.y_range.1 - frame.y_range.0);
+    (
+        frame.x_pixels.0 as f64 + fx * (frame.x_pixels.1 - frame.x_pixels.0) as f64,
+        frame.y_pixels.0 as f64 + fy * (frame.y_pixels.1 - frame.y_pixels.0) as f64,
+    )
+}
+
+#[test]
+fn the_plan_of_a_long_line_labels_the_worst_joints_without_overlaps_and_shows_its_spirals() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = main_line_50km(dir.path());
+    assert!(data.joint_count > 60, "{} joints", data.joint_count);
+    let rendered = render_png(FigureId::Plan, &data, &RenderOptions::default()).unwrap();
+    let frame = rendered.panels[0];
+    let labels = &rendered.labels;
+    assert!(labels.len() >= 8, "only {} labels", labels.len());
+    assert!(
+        labels.len() < data.joint_count,
+        "every joint labelled: they must crowd"
+    );
+    for (i, a) in labels.iter().enumerate() {
+        for b in &labels[i + 1..] {
+            assert!(
+                !a.overlaps(b),
+                "labels of J{} and J{} overlap",
+                a.joint,
+                b.joint
+            );
+        }
+        // No label hides a joint.
+        for j in &data.joints {
+            let (px, py) = plan_pixel(&frame, (j.position[0], j.position[1]));
+            assert!(
+                !a.covers(px, py),
+                "the label of J{} covers J{}",
+                a.joint,
+                j.index
+            );
+        }
+    }
+    // The three joints with the largest |Δφ_frenet| are labelled.
+    let mut worst: Vec<_> = data
+        .joints
+        .iter()
+        .filter(|j| j.phi_jump.is_some())
+        .collect();
+    worst.sort_by(|a, b| b.phi_jump.partial_cmp(&a.phi_jump).unwrap());
+    for j in &worst[..3] {
+        assert!(
+            labels.iter().any(|l| l.joint == j.index),
+            "worst joint J{} (|Δφ| = {:?}) not labelled",
+            j.index,
+            j.phi_jump
+        );
+    }
+    // Every spiral shows in its colour at its middle, 60–150 m of a 50 km line
+    // (a few pixels) between two joint markers.
+    let (pixels, w, _) = png_pixels(&rendered.bytes);
+    let orange = Theme::Light.colors().palette[1];
+    let near = |p: &[u8]| {
+        (i32::from(p[0]) - i32::from(orange.0)).abs() < 50
+            && (i32::from(p[1]) - i32::from(orange.1)).abs() < 50
+            && (i32::from(p[2]) - i32::from(orange.2)).abs() < 50
+    };
+    let spirals: Vec<_> = data
+        .runs
+        .iter()
+        .filter(|r| r.kind == trackprep::geometry::SegmentKind::Spiral)
+        .collect();
+    assert!(spirals.len() > 30);
+    for run in spirals {
+        let mid = &run.samples[run.samples.len() / 2];
+        let (px, py) = plan_pixel(&frame, (mid.at(Col::X), mid.at(Col::Y)));
+        let seen = (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                let (x, y) = (
+                    (px.round() as i64 + dx) as usize,
+                    (py.round() as i64 + dy) as usize,
+                );
+                near(&pixels[(y * w as usize + x) * 3..][..3])
+            })
+        });
+        assert!(seen, "the spiral at s = {} is hidden", mid.s());
+    }
+}
+
+#[test]
+fn the_plan_views_stretch_in_the_docs_is_the_one_drawn() {
+    let rendered = render_svg(FigureId::Plan, &table1(), &RenderOptions::default()).unwrap();
+    let svg = String::from_utf8(rendered.bytes).unwrap();
+    let f = rendered.panels[0];
+    let drawn = ((f.y_pixels.1 - f.y_pixels.0) as f64 / (f.y_range.1 - f.y_range.0)).abs()
+        / ((f.x_pixels.1 - f.x_pixels.0) as f64 / (f.x_range.1 - f.x_range.0)).abs();
+    let stated = svg
+        .split("y stretched ×")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .expect("the legend states the stretch");
+    assert_eq!(stated, format!("{}", drawn.round()), "legend vs axes");
+    let docs = std::fs::read_to_string("docs/plot.md").unwrap();
+    assert!(
+        docs.contains(&format!("(×{stated} for Table 1")),
+        "docs/plot.md does not say ×{stated} for Table 1"
+    );
 }

@@ -6,7 +6,7 @@ use crate::output::{Inputs, OutputLock, OutputSet};
 use crate::plot::{load, output_path, FigureId, ImageFormat, RenderOptions, Theme};
 use clap::Args;
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -16,8 +16,9 @@ use std::time::Instant;
     after_help = "Figures (--only): fig5 track angles ψ, θ, φ; fig6 curvatures C_H, C_V; \
 fig7 derivatives of the track angles; fig8 torsion, Frenet vs linear; fig9 balance speed, \
 Frenet vs linear vs track formula; fig10 z of the normal, Frenet vs linear; plan (x, y); \
-profile (s, z). Each is written as <out>/<name>.<figure>.<format>. \
-A node file's left-hand limits at the joints come from <name>.joints.csv beside it, when present."
+profile (s, z). Each is written as <out>/<name>.<figure>.<format>; without --out, <out> is \
+<name>.plots beside the input (data/table1.toml → data/table1.plots/table1.fig5.png), \
+created if missing. A node file's left-hand limits at the joints come from <name>.joints.csv beside it, when present."
 )]
 pub struct PlotArgs {
     /// A track input (.toml or a CSV segment table) or a node file written by `build` (<name>.nodes.csv).
@@ -33,7 +34,7 @@ pub struct PlotArgs {
     /// Figures to draw, comma-separated [default: all]: fig5, fig6, fig7, fig8, fig9, fig10, plan, profile.
     #[arg(long, value_name = "FIGURES", value_delimiter = ',', value_parser = figure)]
     pub only: Vec<FigureId>,
-    /// Folder for the images [default: the input's folder].
+    /// Folder for the images, created if missing [default: <name>.plots beside the input].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Image width in pixels (320 to 8000).
@@ -63,17 +64,24 @@ fn figure(text: &str) -> Result<FigureId, String> {
     })
 }
 
+/// The default output folder: `<name>.plots` beside the input, so sixteen
+/// images do not land among the input files (and `*.plots/` in a
+/// .gitignore keeps them out of version control).
+pub fn default_dir(input: &Path, name: &str) -> PathBuf {
+    let folder = format!("{name}.plots");
+    match input.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(parent) => parent.join(folder),
+        None => PathBuf::from(folder),
+    }
+}
+
 /// Runs `trackprep plot`.
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
     let (data, report) = load(&args.input, args.spacing)?;
     let dir = match &args.out {
         Some(d) => d.clone(),
-        None => args
-            .input
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .map_or_else(|| PathBuf::from("."), PathBuf::from),
+        None => default_dir(&args.input, &data.name),
     };
     let lock = OutputLock::acquire(&dir)?;
     let mut inputs = Inputs::of([&args.input]);

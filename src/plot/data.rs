@@ -52,6 +52,30 @@ pub struct JointMark {
     pub right_kind: SegmentKind,
     /// Position r [m].
     pub position: [f64; 3],
+    /// |Δφ_frenet|, the size of the Frenet bank angle's jump at the joint
+    /// [rad] (P1's spiral-joint discontinuity, and `convert --worst`'s default
+    /// measure); `None` where the left-hand limit is unknown. Labels go to the
+    /// joints with the largest first.
+    pub phi_jump: Option<f64>,
+}
+
+impl JointMark {
+    /// Whether this joint's labels take precedence over `other`'s: a larger
+    /// |Δφ_frenet| first, a known jump before an unknown one, then the earlier joint.
+    pub fn worse_than(&self, other: &JointMark) -> bool {
+        match (self.phi_jump, other.phi_jump) {
+            (Some(a), Some(b)) if a != b => a > b,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            _ => self.s < other.s,
+        }
+    }
+}
+
+/// |Δφ_frenet| between the left- and right-hand limits of a joint, where both are defined.
+fn phi_jump(left: &NodeRow, right: &NodeRow) -> Option<f64> {
+    let jump = (right.opt(Col::PhiFrenet)? - left.opt(Col::PhiFrenet)?).abs();
+    jump.is_finite().then_some(jump)
 }
 
 /// Everything a figure needs from a track.
@@ -97,13 +121,15 @@ impl PlotData {
                     segment: k - 1,
                     kind: track.segments()[k - 1].kind,
                 };
-                thin.push(NodeRow::from(&left));
+                let left = NodeRow::from(&left);
+                thin.push(left);
                 thin.push_mark(JointMark {
                     index: k,
                     s: track.segments()[k].s_start,
                     left_kind: track.segments()[k - 1].kind,
                     right_kind: track.segments()[k].kind,
                     position: node.position,
+                    phi_jump: phi_jump(&left, &NodeRow::from(&node)),
                 });
             }
             thin.push(NodeRow::from(&node));
@@ -232,10 +258,12 @@ fn from_stream<E>(
         let r = record?;
         if let Some((segment, kind)) = thin.current().filter(|&(seg, _)| seg != r.segment) {
             let row = joint_at(r.s())?;
+            let mut jump = None;
             match &row {
                 Some(row) => {
                     let left = left_record(&r, row, segment);
                     gravity = gravity.or_else(|| gravity_from_track_speed(&left));
+                    jump = phi_jump(&left, &r);
                     thin.push(left);
                 }
                 None => all_left = false,
@@ -246,6 +274,7 @@ fn from_stream<E>(
                 left_kind: kind,
                 right_kind: r.kind,
                 position: [r.at(Col::X), r.at(Col::Y), r.at(Col::Z)],
+                phi_jump: jump,
             });
             joint_count += 1;
         }
@@ -306,9 +335,11 @@ pub enum InputKind {
 ///
 /// A joints report is refused: it holds only the joints, not the curves between them.
 pub fn input_kind(path: &Path) -> Result<InputKind, Error> {
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    // Standard input can be read only once: it is a track input, as for `build -`.
+    if crate::input::file::is_stdin(path)
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
     {
         return Ok(InputKind::Track);
     }

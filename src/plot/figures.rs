@@ -135,12 +135,13 @@ impl FigureId {
                 Panel::new(
                     "v [m/s]",
                     vec![
-                        S::solid("v, Frenet: g cos θ sin φ / κ (P1-7)", 0, v_frenet),
-                        S::dashed("v, linear: g cos θ sin φ_t / κ", 1, v_linear),
+                        S::solid("v, Frenet: √(g cos θ sin φ / κ) (P1-7)", 0, v_frenet),
+                        S::dashed("v, linear: √(g cos θ sin φ_t / κ)", 1, v_linear),
                         S::solid("v, track: √(g tan φ_t / C_H)", 2, v_track),
                     ],
                 )
-                .scaled_by_gravity(),
+                .scaled_by_gravity()
+                .clipped_to_curves(),
                 Panel::new(
                     "v [m/s]",
                     vec![
@@ -181,6 +182,12 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Whether a right-hand axis shows the values divided by √g (the paper's β = v/√g).
     pub gravity_axis: bool,
+    /// Whether the y axis is set by the values on spirals and curves, with
+    /// values far beyond clipped and marked: the Frenet balance speed reaches
+    /// thousands of m/s where κ is tiny (a vertical curve on a tangent, the
+    /// tangent end of a spiral), which would flatten the tens of m/s that
+    /// matter on curves. See `render::clip_limits`.
+    pub clip_to_curves: bool,
 }
 
 impl Panel {
@@ -189,7 +196,13 @@ impl Panel {
             y_label,
             series,
             gravity_axis: false,
+            clip_to_curves: false,
         }
+    }
+
+    fn clipped_to_curves(mut self) -> Panel {
+        self.clip_to_curves = true;
+        self
     }
 
     fn scaled_by_gravity(mut self) -> Panel {

@@ -30,7 +30,7 @@ pub mod thin;
 
 pub use data::{JointMark, PlotData, Run};
 pub use figures::{FigureId, Panel, Series};
-pub use render::{render_png, render_svg, PanelFrame, RenderOptions, Rendered};
+pub use render::{render_png, render_svg, JointLabel, PanelFrame, RenderOptions, Rendered};
 pub use theme::Theme;
 
 use crate::error::Error;

@@ -11,7 +11,7 @@
 //! the number of SVG elements stays bounded: their lines are drawn as
 //! hairlines at least two pixels apart, and their jumps are left unmarked.
 
-use super::data::{PlotData, Run};
+use super::data::{JointMark, PlotData, Run};
 use super::figures::{FigureId, Panel, Series};
 use super::font::{self, FAMILY};
 use super::theme::{Colors, Theme};
@@ -71,6 +71,11 @@ pub struct PanelFrame {
     pub x_pixels: (i32, i32),
     /// Pixel rows of `y_range.0` and `y_range.1`.
     pub y_pixels: (i32, i32),
+    /// The limits beyond which the panel's values are clipped, below and
+    /// above: the lines stop where they cross one, and a triangle at the
+    /// panel's edge marks each stretch beyond. `None` on a side not clipped
+    /// (every panel but Figure 9's first, and that one on most tracks).
+    pub clipped: (Option<f64>, Option<f64>),
 }
 
 impl PanelFrame {
@@ -107,7 +112,46 @@ pub struct Rendered {
     pub bytes: Vec<u8>,
     /// The panels' axis transforms, top to bottom.
     pub panels: Vec<PanelFrame>,
+    /// The joint labels drawn, in the order they were placed (worst joint first).
+    pub labels: Vec<JointLabel>,
 }
+
+/// A joint label as drawn: which joint, and the pixels its text covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JointLabel {
+    /// Index of the joint's point in the segment table ([`JointMark::index`]).
+    pub joint: usize,
+    /// Pixel columns covered, from `x.0` up to (not including) `x.1`.
+    pub x: (i32, i32),
+    /// Pixel rows covered, from `y.0` up to (not including) `y.1`.
+    pub y: (i32, i32),
+}
+
+impl JointLabel {
+    fn of(joint: usize, r: Rect) -> JointLabel {
+        JointLabel {
+            joint,
+            x: (r.x0, r.x1),
+            y: (r.y0, r.y1),
+        }
+    }
+
+    /// Whether two labels share a pixel.
+    pub fn overlaps(&self, other: &JointLabel) -> bool {
+        self.x.0 < other.x.1 && other.x.0 < self.x.1 && self.y.0 < other.y.1 && other.y.0 < self.y.1
+    }
+
+    /// Whether the label covers pixel (px, py).
+    pub fn covers(&self, px: f64, py: f64) -> bool {
+        px >= f64::from(self.x.0)
+            && px < f64::from(self.x.1)
+            && py >= f64::from(self.y.0)
+            && py < f64::from(self.y.1)
+    }
+}
+
+/// What drawing a figure leaves to report.
+type Drawn = (Vec<PanelFrame>, Vec<JointLabel>);
 
 /// Renders `figure` as an SVG document.
 pub fn render_svg(
@@ -117,16 +161,17 @@ pub fn render_svg(
 ) -> Result<Rendered, String> {
     font::register();
     let mut text = String::new();
-    let panels = {
+    let (panels, labels) = {
         let root =
             SVGBackend::with_string(&mut text, (options.width, options.height)).into_drawing_area();
-        let panels = draw(&root, figure, data, options, false).map_err(|e| e.to_string())?;
+        let drawn = draw(&root, figure, data, options, false).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
-        panels
+        drawn
     };
     Ok(Rendered {
         bytes: text.into_bytes(),
         panels,
+        labels,
     })
 }
 
@@ -147,12 +192,12 @@ pub fn render_png(
         ..*options
     };
     let mut pixels = vec![0u8; big.width as usize * big.height as usize * 3];
-    let panels = {
+    let (panels, labels) = {
         let root =
             BitMapBackend::with_buffer(&mut pixels, (big.width, big.height)).into_drawing_area();
-        let panels = draw(&root, figure, data, &big, true).map_err(|e| e.to_string())?;
+        let drawn = draw(&root, figure, data, &big, true).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
-        panels
+        drawn
     };
     let pixels = downsample(&pixels, big.width as usize, w as usize, h as usize);
     let k = SUPERSAMPLE as i32;
@@ -162,6 +207,14 @@ pub fn render_png(
             x_pixels: (f.x_pixels.0 / k, f.x_pixels.1 / k),
             y_pixels: (f.y_pixels.0 / k, f.y_pixels.1 / k),
             ..f
+        })
+        .collect();
+    let labels = labels
+        .into_iter()
+        .map(|l| JointLabel {
+            x: (l.x.0.div_euclid(k), (l.x.1 + k - 1).div_euclid(k)),
+            y: (l.y.0.div_euclid(k), (l.y.1 + k - 1).div_euclid(k)),
+            ..l
         })
         .collect();
     let mut bytes = Vec::new();
@@ -177,7 +230,11 @@ pub fn render_png(
             .map_err(|e| e.to_string())?;
         writer.finish().map_err(|e| e.to_string())?;
     }
-    Ok(Rendered { bytes, panels })
+    Ok(Rendered {
+        bytes,
+        panels,
+        labels,
+    })
 }
 
 /// Linear supersampling factor of PNG rendering.
@@ -242,7 +299,7 @@ fn draw<DB: DrawingBackend>(
     data: &PlotData,
     options: &RenderOptions,
     bitmap: bool,
-) -> DrawResult<Vec<PanelFrame>, DB> {
+) -> DrawResult<Drawn, DB> {
     let colors = options.theme.colors();
     let m = Metrics {
         split_turns: bitmap,
@@ -257,7 +314,7 @@ fn draw<DB: DrawingBackend>(
         ((m.label * 0.8) as i32, title_h as i32 / 2),
     )?;
     if figure == FigureId::Plan {
-        return draw_plan(&rest, data, &colors, &m).map(|f| vec![f]);
+        return draw_plan(&rest, data, &colors, &m).map(|(f, labels)| (vec![f], labels));
     }
     let strip_h = if data.joints.is_empty() {
         0
@@ -282,7 +339,7 @@ fn draw<DB: DrawingBackend>(
         let area = panels_area.clone().shrink((0, top), (w, bottom - top));
         top = bottom;
         let (chart_area, legend_area) = area.split_horizontally(w - legend_w);
-        let frame = draw_panel(&chart_area, panel, data, &colors, &m, x_axis_h, last)?;
+        let (frame, axis) = draw_panel(&chart_area, panel, data, &colors, &m, x_axis_h, last)?;
         // The profile's z is continuous: no limits to explain, but its vertical stretch.
         let markers = if last && !data.joints.is_empty() && figure != FigureId::Profile {
             if dense_joints(data) {
@@ -293,7 +350,7 @@ fn draw<DB: DrawingBackend>(
         } else {
             Markers::None
         };
-        draw_legend(&legend_area, &panel.series, &colors, &m, markers)?;
+        draw_legend(&legend_area, panel, &colors, &m, markers, &axis)?;
         if figure == FigureId::Profile {
             let (pw, ph) = (
                 (frame.x_pixels.1 - frame.x_pixels.0).abs() as f64,
@@ -315,9 +372,10 @@ fn draw<DB: DrawingBackend>(
         frames.push(frame);
     }
     if let Some(frame) = frames.first() {
-        draw_joint_labels(&strip, data, frame, &colors, &m)?;
+        let labels = draw_joint_labels(&strip, data, frame, &colors, &m)?;
+        return Ok((frames, labels));
     }
-    Ok(frames)
+    Ok((frames, Vec::new()))
 }
 
 fn text_style(size: f64, color: RGBColor) -> TextStyle<'static> {
@@ -330,8 +388,20 @@ fn legend_width(width: u32, m: &Metrics) -> u32 {
         .min(width as f64 * 0.4) as u32
 }
 
-/// The y range of a panel: all values of its series, padded by 6 %.
-fn y_range(panel: &Panel, data: &PlotData) -> (f64, f64) {
+/// The y axis of a panel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct YAxis {
+    /// The axis range: the values drawn, padded by 6 %.
+    range: (f64, f64),
+    /// The limits beyond which values are clipped, below and above (see [`clip_limits`]).
+    clipped: (Option<f64>, Option<f64>),
+    /// The lowest and highest value of the panel's series, clipped or not.
+    extremes: (f64, f64),
+}
+
+/// The y axis of a panel: all values of its series, unless the panel clips
+/// to its curves' values and some lie beyond [`clip_limits`].
+fn y_axis(panel: &Panel, data: &PlotData) -> YAxis {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for series in &panel.series {
@@ -344,7 +414,99 @@ fn y_range(panel: &Panel, data: &PlotData) -> (f64, f64) {
             }
         }
     }
-    padded(lo, hi)
+    let limits = if panel.clip_to_curves {
+        clip_limits(panel, data)
+    } else {
+        None
+    };
+    let clipped = match limits {
+        Some((a, b)) => ((lo < a).then_some(a), (hi > b).then_some(b)),
+        None => (None, None),
+    };
+    YAxis {
+        range: padded(clipped.0.unwrap_or(lo), clipped.1.unwrap_or(hi)),
+        clipped,
+        extremes: (lo, hi),
+    }
+}
+
+/// Share of the spirals' and curves' length, centred, whose values anchor [`clip_limits`].
+const CLIP_CORE: f64 = 0.9;
+
+/// Where a panel clipped to its curves' values clips: for each series, the
+/// range of its middle 90 % (by length) on spirals and curves; of their
+/// union, as much again on either side; rounded out to round numbers.
+///
+/// Values beyond are those of tangents (where the Frenet balance speed only
+/// measures a vertical curve: κ = |C_V|, the normal is vertical, and there is
+/// no cant to balance) and of the ends of spirals where κ nears 0: thousands
+/// of m/s, that would squeeze the tens of m/s of the curves into a line. On
+/// Table 1, whose tangent has no value and whose spiral spans −173 to −20 m/s,
+/// nothing is clipped. `None` (no clipping) where spirals and curves give no
+/// range to anchor on.
+fn clip_limits(panel: &Panel, data: &PlotData) -> Option<(f64, f64)> {
+    let tail = (1.0 - CLIP_CORE) / 2.0;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for series in &panel.series {
+        let mut weighted: Vec<(f64, f64)> = Vec::new();
+        for run in data.runs.iter().filter(|r| r.kind != SegmentKind::Tangent) {
+            let samples = &run.samples;
+            for (i, r) in samples.iter().enumerate() {
+                let Some(v) = (series.value)(r).filter(|v| v.is_finite()) else {
+                    continue;
+                };
+                // Each node stands for half the way to its neighbours (kept nodes are unevenly spaced).
+                let before = i.checked_sub(1).map_or(r.s(), |j| samples[j].s());
+                let after = samples.get(i + 1).map_or(r.s(), |n| n.s());
+                weighted.push((v, (after - before) / 2.0));
+            }
+        }
+        if let Some((a, b)) = weighted_quantiles(&mut weighted, tail, 1.0 - tail) {
+            lo = lo.min(a);
+            hi = hi.max(b);
+        }
+    }
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return None;
+    }
+    let (a, b) = (lo - span, hi + span);
+    let step = round_step((b - a) / 10.0);
+    Some(((a / step).floor() * step, (b / step).ceil() * step))
+}
+
+/// The `p` and `q` quantiles of values with weights (equal weights if they sum to 0).
+fn weighted_quantiles(values: &mut [(f64, f64)], p: f64, q: f64) -> Option<(f64, f64)> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut total: f64 = values.iter().map(|v| v.1.max(0.0)).sum();
+    if !(total > 0.0 && total.is_finite()) {
+        values.iter_mut().for_each(|v| v.1 = 1.0);
+        total = values.len() as f64;
+    }
+    let at = |f: f64| {
+        let mut sum = 0.0;
+        for &(v, w) in values.iter() {
+            sum += w.max(0.0);
+            if sum >= f * total {
+                return v;
+            }
+        }
+        values[values.len() - 1].0
+    };
+    Some((at(p), at(q)))
+}
+
+/// The round step (1, 2 or 5 × 10ⁿ) at least `raw`.
+fn round_step(raw: f64) -> f64 {
+    let mag = 10f64.powi(raw.log10().floor() as i32);
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * mag)
+        .find(|&st| st >= raw)
+        .unwrap_or(10.0 * mag)
 }
 
 fn padded(lo: f64, hi: f64) -> (f64, f64) {
@@ -405,14 +567,15 @@ fn draw_panel<DB: DrawingBackend>(
     m: &Metrics,
     x_axis_h: u32,
     last: bool,
-) -> DrawResult<PanelFrame, DB> {
+) -> DrawResult<(PanelFrame, YAxis), DB> {
     let (s0, s1) = data.s_range();
     let (s0, s1) = if s1 > s0 {
         (s0, s1)
     } else {
         (s0 - 1.0, s0 + 1.0)
     };
-    let (y0, y1) = y_range(panel, data);
+    let axis = y_axis(panel, data);
+    let (y0, y1) = axis.range;
     let gravity = data.gravity.filter(|_| panel.gravity_axis);
     let mut chart = ChartBuilder::on(area)
         .margin_top((m.label * 0.6) as u32)
@@ -475,7 +638,9 @@ fn draw_panel<DB: DrawingBackend>(
     }
     // Pixels per data unit, for the length of a dashed line.
     let scale = (pw as f64 / (s1 - s0), ph as f64 / (y1 - y0));
+    let clipping = axis.clipped.0.is_some() || axis.clipped.1.is_some();
     for series in &panel.series {
+        let mut off_scale: Vec<OffScale> = Vec::new();
         let color = colors.palette[series.color % colors.palette.len()];
         let style = ShapeStyle::from(color).stroke_width(m.line);
         // plotters writes each dash as its own element: bound the dashed length per series.
@@ -496,41 +661,59 @@ fn draw_panel<DB: DrawingBackend>(
             }
             for chunk in chunks {
                 let points = decimate(&chunk, (s0, s1), pw as usize);
-                let dashed = series.dashed && {
-                    let length = pixel_length(&points, scale);
-                    let columns =
-                        points.last().map_or(0.0, |l| (l.0 - points[0].0) * scale.0) + 1.0;
-                    // A line that zigzags within its pixel columns shows no dashes anyway.
-                    let zigzag =
-                        points.len() as f64 > columns && length > 2.0 * (columns + f64::from(ph));
-                    let fits = !zigzag && length <= dash_budget;
-                    if fits {
-                        dash_budget -= length;
-                    }
-                    fits
-                };
-                let pieces = if m.split_turns {
-                    split_at_sharp_turns(points, |p| chart.backend_coord(p))
+                let inside = if clipping {
+                    let (inside, off) = clip_polyline(&points, axis.clipped);
+                    off_scale.extend(off);
+                    inside
                 } else {
                     vec![points]
                 };
-                for points in pieces {
-                    if dashed {
-                        chart.draw_series(DashedLineSeries::new(
-                            points,
-                            (m.tick * 0.7) as i32,
-                            (m.tick * 0.45) as i32,
-                            style,
-                        ))?;
+                for points in inside {
+                    let dashed = series.dashed && {
+                        let length = pixel_length(&points, scale);
+                        let columns =
+                            points.last().map_or(0.0, |l| (l.0 - points[0].0) * scale.0) + 1.0;
+                        // A line that zigzags within its pixel columns shows no dashes anyway.
+                        let zigzag = points.len() as f64 > columns
+                            && length > 2.0 * (columns + f64::from(ph));
+                        let fits = !zigzag && length <= dash_budget;
+                        if fits {
+                            dash_budget -= length;
+                        }
+                        fits
+                    };
+                    let pieces = if m.split_turns {
+                        split_at_sharp_turns(points, |p| chart.backend_coord(p))
                     } else {
-                        chart.draw_series(LineSeries::new(points, style))?;
+                        vec![points]
+                    };
+                    for points in pieces {
+                        if dashed {
+                            chart.draw_series(DashedLineSeries::new(
+                                points,
+                                (m.tick * 0.7) as i32,
+                                (m.tick * 0.45) as i32,
+                                style,
+                            ))?;
+                        } else {
+                            chart.draw_series(LineSeries::new(points, style))?;
+                        }
                     }
                 }
             }
         }
         if !dense {
-            draw_jumps(&mut chart, data, series, color, (y1 - y0) * 2e-3, m)?;
+            draw_jumps(
+                &mut chart,
+                data,
+                series,
+                color,
+                (y1 - y0) * 2e-3,
+                axis.clipped,
+                m,
+            )?;
         }
+        draw_off_scale(&mut chart, &off_scale, color, (y0, y1), m)?;
     }
     let frame = PanelFrame {
         x_range: (s0, s1),
@@ -543,11 +726,168 @@ fn draw_panel<DB: DrawingBackend>(
             chart.backend_coord(&(s0, y0)).1,
             chart.backend_coord(&(s0, y1)).1,
         ),
+        clipped: axis.clipped,
     };
     if let Some(g) = gravity {
         draw_gravity_axis(area, &frame, g.sqrt(), colors, m)?;
     }
-    Ok(frame)
+    Ok((frame, axis))
+}
+
+/// A stretch of a series beyond a clipping limit: from `start` to `end` in s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OffScale {
+    start: f64,
+    end: f64,
+    /// Beyond the upper limit (else the lower).
+    above: bool,
+}
+
+/// Cuts a polyline at the clipping limits (below, above): the pieces within
+/// them, each ending where the line crosses a limit, and the stretches beyond.
+fn clip_polyline(
+    points: &[(f64, f64)],
+    limits: (Option<f64>, Option<f64>),
+) -> (Vec<Vec<(f64, f64)>>, Vec<OffScale>) {
+    let (lo, hi) = (
+        limits.0.unwrap_or(f64::NEG_INFINITY),
+        limits.1.unwrap_or(f64::INFINITY),
+    );
+    let side = |y: f64| -> i8 {
+        if y < lo {
+            -1
+        } else if y > hi {
+            1
+        } else {
+            0
+        }
+    };
+    let limit = |side: i8| if side < 0 { lo } else { hi };
+    let mut pieces = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    let mut off = Vec::new();
+    // The stretch beyond a limit under way: its side and where it began.
+    let mut open: Option<(i8, f64)> = None;
+    let mut previous: Option<((f64, f64), i8)> = None;
+    for &p in points {
+        let sp = side(p.1);
+        match previous {
+            None if sp == 0 => current.push(p),
+            None => open = Some((sp, p.0)),
+            Some((_, sq)) if sq == sp => {
+                if sp == 0 {
+                    current.push(p);
+                }
+            }
+            Some((q, sq)) => {
+                let cross = |y: f64| (q.0 + (p.0 - q.0) * (y - q.1) / (p.1 - q.1), y);
+                if sq != 0 {
+                    let c = cross(limit(sq));
+                    if let Some((side, start)) = open.take() {
+                        off.push(OffScale {
+                            start,
+                            end: c.0,
+                            above: side > 0,
+                        });
+                    }
+                    current.push(c);
+                }
+                if sp != 0 {
+                    let c = cross(limit(sp));
+                    current.push(c);
+                    pieces.push(std::mem::take(&mut current));
+                    open = Some((sp, c.0));
+                } else {
+                    current.push(p);
+                }
+            }
+        }
+        previous = Some((p, sp));
+    }
+    if let (Some((side, start)), Some(&last)) = (open, points.last()) {
+        off.push(OffScale {
+            start,
+            end: last.0,
+            above: side > 0,
+        });
+    }
+    if !current.is_empty() {
+        pieces.push(current);
+    }
+    (pieces, off)
+}
+
+/// Each stretch of a series beyond a clipping limit, along the panel's edge:
+/// a line over its extent in s, and a triangle pointing out of the panel
+/// over its middle (one per marker width), so that a clipped tangent reads as
+/// "off the scale from here to there" and a clipped spike as a point.
+fn draw_off_scale<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    off_scale: &[OffScale],
+    color: RGBColor,
+    (y0, y1): (f64, f64),
+    m: &Metrics,
+) -> DrawResult<(), DB> {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let (pw, ph) = (
+        f64::from((xr.end - xr.start).max(1)),
+        f64::from((yr.end - yr.start).max(1)),
+    );
+    let (s0, s1) = {
+        let r = chart.x_range();
+        (r.start, r.end)
+    };
+    // Data units per pixel.
+    let (dx, dy) = ((s1 - s0) / pw, (y1 - y0) / ph);
+    let (half, height) = (f64::from(m.marker) * 1.2, f64::from(m.marker) * 2.2);
+    // Stretches closer than 2 pixels draw as one: a noisy series crossing a
+    // limit at every node would otherwise make an element per node.
+    let mut merged: Vec<OffScale> = Vec::new();
+    for above in [false, true] {
+        let mut side: Vec<OffScale> = off_scale
+            .iter()
+            .filter(|o| o.above == above)
+            .copied()
+            .collect();
+        side.sort_by(|a, b| a.start.total_cmp(&b.start));
+        for o in side {
+            match merged.last_mut() {
+                Some(last) if last.above == above && o.start - last.end < 2.0 * dx => {
+                    last.end = last.end.max(o.end);
+                }
+                _ => merged.push(o),
+            }
+        }
+    }
+    let edge_style = ShapeStyle::from(color).stroke_width(m.line);
+    for o in &merged {
+        if o.end - o.start >= dx {
+            let y = if o.above { y1 } else { y0 };
+            chart.draw_series(LineSeries::new([(o.start, y), (o.end, y)], edge_style))?;
+        }
+    }
+    let mut drawn = std::collections::HashSet::new();
+    for o in &merged {
+        let s = (o.start + o.end) / 2.0;
+        let cell = ((s - s0) / dx / (2.0 * half)).floor() as i64;
+        if !drawn.insert((cell, o.above)) {
+            continue;
+        }
+        let (edge, base) = if o.above {
+            (y1, y1 - height * dy)
+        } else {
+            (y0, y0 + height * dy)
+        };
+        chart.draw_series(std::iter::once(Polygon::new(
+            vec![(s, edge), (s - half * dx, base), (s + half * dx, base)],
+            color.filled(),
+        )))?;
+    }
+    Ok(())
 }
 
 /// A right-hand axis for the paper's scaled balance speed β = v/√g (P1 Fig. 9),
@@ -737,8 +1077,11 @@ fn draw_jumps<DB: DrawingBackend>(
     series: &Series,
     color: RGBColor,
     threshold: f64,
+    clipped: (Option<f64>, Option<f64>),
     m: &Metrics,
 ) -> DrawResult<(), DB> {
+    // A limit beyond the axis is marked by the off-scale triangles instead.
+    let on_scale = |v: &f64| clipped.0.is_none_or(|a| *v >= a) && clipped.1.is_none_or(|b| *v <= b);
     for pair in data.runs.windows(2) {
         let right = &pair[1].samples[0];
         let left = pair[0]
@@ -756,14 +1099,14 @@ fn draw_jumps<DB: DrawingBackend>(
         if !jumps {
             continue;
         }
-        if let Some(v) = lv {
+        if let Some(v) = lv.filter(on_scale) {
             chart.draw_series(std::iter::once(Circle::new(
                 (right.s(), v),
                 m.marker,
                 ShapeStyle::from(color).stroke_width(m.line.max(2)),
             )))?;
         }
-        if let Some(v) = rv {
+        if let Some(v) = rv.filter(on_scale) {
             chart.draw_series(std::iter::once(Circle::new(
                 (right.s(), v),
                 m.marker,
@@ -788,11 +1131,13 @@ enum Markers {
 /// The legend strip right of a panel: a line sample and the label of each series.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    series: &[Series],
+    panel: &Panel,
     colors: &Colors,
     m: &Metrics,
     markers: Markers,
+    axis: &YAxis,
 ) -> DrawResult<(), DB> {
+    let series = &panel.series;
     let (w, _) = area.dim_in_pixel();
     let sample = (m.label * 2.2) as i32;
     let x_text = sample + (m.label * 0.5) as i32;
@@ -818,6 +1163,23 @@ fn draw_legend<DB: DrawingBackend>(
         }
         let text_w = (w as i32 - x_text - (m.tick * 0.5) as i32).max(1) as u32;
         for (k, line) in wrap(area, s.label, &style, text_w)?.iter().enumerate() {
+            if k > 0 {
+                y += (m.tick * 1.15) as i32;
+            }
+            area.draw_text(line, &style, (x_text, y))?;
+        }
+        y += row;
+    }
+    if let Some(text) = clip_note(axis, unit(panel.y_label)) {
+        // The off-scale triangle, then what it means.
+        let (r, c) = (m.marker, colors.foreground);
+        let x = sample / 2;
+        area.draw(&Polygon::new(
+            vec![(x, y - r), (x - r, y + r), (x + r, y + r)],
+            c.filled(),
+        ))?;
+        let text_w = (w as i32 - x_text - (m.tick * 0.5) as i32).max(1) as u32;
+        for (k, line) in wrap(area, &text, &style, text_w)?.iter().enumerate() {
             if k > 0 {
                 y += (m.tick * 1.15) as i32;
             }
@@ -856,6 +1218,49 @@ fn draw_legend<DB: DrawingBackend>(
     Ok(())
 }
 
+/// What the legend says of a clipped axis: the limits, and how far the values go beyond.
+fn clip_note(axis: &YAxis, unit: &str) -> Option<String> {
+    let v = |x: f64| {
+        // Three significant digits at most: the note says how far, not the exact value.
+        let decimals = (2 - x.abs().max(1.0).log10().floor() as i32).max(0) as usize;
+        let text = trim_zeros(format!("{x:.decimals$}"));
+        if x > 0.0 {
+            format!("+{text}")
+        } else {
+            text
+        }
+    };
+    let (lo, hi) = axis.extremes;
+    match axis.clipped {
+        (None, None) => None,
+        (Some(a), None) => Some(format!(
+            "clipped at {} {unit}; the lowest value is {} {unit}",
+            v(a),
+            v(lo)
+        )),
+        (None, Some(b)) => Some(format!(
+            "clipped at {} {unit}; the highest value is {} {unit}",
+            v(b),
+            v(hi)
+        )),
+        (Some(a), Some(b)) => Some(format!(
+            "clipped at {} and {} {unit}; the values reach {} and {} {unit}",
+            v(a),
+            v(b),
+            v(lo),
+            v(hi)
+        )),
+    }
+}
+
+/// The unit of an axis label `quantity [unit]`.
+fn unit(label: &str) -> &str {
+    label
+        .rsplit_once('[')
+        .and_then(|(_, u)| u.strip_suffix(']'))
+        .unwrap_or("")
+}
+
 /// Splits a label into lines no wider than `width` pixels, at spaces.
 fn wrap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -885,25 +1290,30 @@ fn wrap<DB: DrawingBackend>(
     Ok(lines)
 }
 
-/// Joint labels above the top panel, at the joints' s; a label that would
-/// overlap the previous one is left out (the joint line is still drawn).
+/// Joint labels above the top panel, at the joints' s, the worst joints
+/// first (see [`label_order`]); a label that would overlap one already
+/// placed is left out (the joint line is still drawn).
 fn draw_joint_labels<DB: DrawingBackend>(
     strip: &DrawingArea<DB, Shift>,
     data: &PlotData,
     frame: &PanelFrame,
     colors: &Colors,
     m: &Metrics,
-) -> DrawResult<(), DB> {
-    let (strip_x, _) = strip.get_base_pixel();
+) -> DrawResult<Vec<JointLabel>, DB> {
+    let (strip_x, strip_y) = strip.get_base_pixel();
+    let mut labels = Vec::new();
     let style = text_style(m.tick, colors.joint).pos(Pos::new(HPos::Center, VPos::Center));
     let (_, h) = strip.dim_in_pixel();
-    let mut right_edge = i32::MIN;
-    for joint in &data.joints {
+    let space = (m.tick * 0.8) as i32;
+    // Pixel columns taken by the labels placed, as (left, right) with the space between labels.
+    let mut taken: Vec<(i32, i32)> = Vec::new();
+    for i in label_order(&data.joints) {
+        let joint = &data.joints[i];
         let f = (joint.s - frame.x_range.0) / (frame.x_range.1 - frame.x_range.0);
         let x = frame.x_pixels.0
             + (f * (frame.x_pixels.1 - frame.x_pixels.0) as f64).round() as i32
             - strip_x;
-        if x < right_edge.saturating_add((m.tick * 0.8) as i32) {
+        if taken.iter().any(|&(l, r)| x > l && x < r) {
             continue; // overlaps whatever its width: no need to lay it out
         }
         let first = format!("J{} · {} m", joint.index, short_number(joint.s));
@@ -913,14 +1323,23 @@ fn draw_joint_labels<DB: DrawingBackend>(
             .0
             .max(strip.estimate_text_size(&second, &style)?.0);
         let half = width as i32 / 2;
-        if x - half < right_edge + (m.tick * 0.8) as i32 {
+        let (left, right) = (x - half - space, x + half + space);
+        if taken
+            .iter()
+            .any(|&(l, r)| left < r - space && right > l + space)
+        {
             continue;
         }
         strip.draw_text(&first, &style, (x, (h as f64 * 0.3) as i32))?;
         strip.draw_text(&second, &style, (x, (h as f64 * 0.72) as i32))?;
-        right_edge = x + half;
+        taken.push((left, right));
+        labels.push(JointLabel {
+            joint: joint.index,
+            x: (strip_x + x - half, strip_x + x + half),
+            y: (strip_y, strip_y + h as i32),
+        });
     }
-    Ok(())
+    Ok(labels)
 }
 
 /// s for a label: up to 3 decimals, no trailing zeros.
@@ -934,7 +1353,7 @@ fn draw_plan<DB: DrawingBackend>(
     data: &PlotData,
     colors: &Colors,
     m: &Metrics,
-) -> DrawResult<PanelFrame, DB> {
+) -> DrawResult<(PanelFrame, Vec<JointLabel>), DB> {
     let (w, h) = area.dim_in_pixel();
     let legend_w = legend_width(w, m);
     let (chart_area, legend_area) = area.split_horizontally(w - legend_w);
@@ -960,13 +1379,14 @@ fn draw_plan<DB: DrawingBackend>(
     let plot_w = (chart_area.dim_in_pixel().0 as f64 - label_w - m.label * 1.2).max(1.0);
     let plot_h = (h as f64 - axis_h - m.label * 0.6).max(1.0);
     let (sx, sy) = (plot_w / (x1 - x0), plot_h / (y1 - y0));
-    let ((x0, x1), (y0, y1), stretch) = if sx / sy > 0.25 && sx / sy < 4.0 {
+    let equal = sx / sy > 0.25 && sx / sy < 4.0;
+    let ((x0, x1), (y0, y1)) = if equal {
         let s = sx.min(sy);
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
         let (hx, hy) = (plot_w / s / 2.0, plot_h / s / 2.0);
-        ((cx - hx, cx + hx), (cy - hy, cy + hy), 1.0)
+        ((cx - hx, cx + hx), (cy - hy, cy + hy))
     } else {
-        ((x0, x1), (y0, y1), sy / sx)
+        ((x0, x1), (y0, y1))
     };
     let mut chart = ChartBuilder::on(&chart_area)
         .margin_left((m.label * 0.8) as u32)
@@ -978,6 +1398,13 @@ fn draw_plan<DB: DrawingBackend>(
     let (pw, ph) = {
         let (xr, yr) = chart.plotting_area().get_pixel_range();
         ((xr.end - xr.start).max(1), (yr.end - yr.start).max(1))
+    };
+    // The stretch the legend states, from the plotting area as laid out
+    // (the estimate above ignores the axes' exact sizes).
+    let stretch = if equal {
+        1.0
+    } else {
+        (f64::from(ph) / (y1 - y0)) / (f64::from(pw) / (x1 - x0))
     };
     let x_fmt = |v: &f64| tick_label(*v, (x0, x1));
     let y_fmt = |v: &f64| tick_label(*v, (y0, y1));
@@ -995,63 +1422,109 @@ fn draw_plan<DB: DrawingBackend>(
         .x_desc("x [m]")
         .y_desc("y [m]")
         .draw()?;
-    let total = data.sample_count().max(1);
-    for run in &data.runs {
-        let color = kind_color(colors, run.kind);
-        // About four points per pixel column over the whole track, shared by the runs.
-        let budget = (4 * pw as usize * run.samples.len()).div_ceil(total);
-        let points: Vec<(f64, f64)> = run
-            .samples
-            .iter()
-            .map(|r| (r.at(Col::X), r.at(Col::Y)))
-            .collect();
-        chart.draw_series(LineSeries::new(
-            thin_path(points, budget),
-            ShapeStyle::from(color).stroke_width(m.line + 1),
-        ))?;
-    }
-    let label_style =
-        text_style(m.tick, colors.foreground).pos(Pos::new(HPos::Right, VPos::Bottom));
-    let mut last_label: Option<(i32, i32)> = None;
-    let dense = dense_joints(data);
-    // Many joints: one dot per cell of a dot's size, and labels spread along the
-    // track, apart from every label drawn (the track may pass a place many times).
-    let cell = 2 * (m.marker + 1);
-    let mut dotted = std::collections::HashSet::new();
-    let mut labels: Vec<(i32, i32)> = Vec::new();
-    let label_every = data.joints.len().div_ceil(DENSE_PLAN_LABELS).max(1);
-    let near = |(ax, ay): (i32, i32), (bx, by): (i32, i32)| {
-        (ax - bx).abs() <= (m.tick * 6.0) as i32 && (ay - by).abs() <= (m.tick * 2.0) as i32
+    let plot_rect = {
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        Rect {
+            x0: xr.start,
+            y0: yr.start,
+            x1: xr.end,
+            y1: yr.end,
+        }
     };
-    for (i, joint) in data.joints.iter().enumerate() {
+    // What labels must not cover: the line, the joint rings and each other.
+    let mut room = Occupancy::new(plot_rect, (m.tick / 4.0).max(2.0) as i32);
+    let dense = dense_joints(data);
+    // Joint rings first, so the line is drawn over them: a ring marks the
+    // joint without hiding the line, and a spiral shorter than a ring (a
+    // long line's 100 m spiral is a few pixels) stays visible. Many joints:
+    // one ring per cell of a ring's size.
+    let ring = m.marker + 1;
+    let ring_style = ShapeStyle::from(colors.joint).stroke_width((m.line / 2).max(1));
+    let cell = 2 * (ring + 1);
+    let mut ringed = std::collections::HashSet::new();
+    let mut joint_pixels = Vec::with_capacity(data.joints.len());
+    for joint in &data.joints {
         let p = (joint.position[0], joint.position[1]);
         let (px, py) = chart.backend_coord(&p);
-        if !dense || dotted.insert((px.div_euclid(cell), py.div_euclid(cell))) {
-            chart.draw_series(std::iter::once(Circle::new(
-                p,
-                m.marker + 1,
-                colors.joint.filled(),
-            )))?;
+        joint_pixels.push((px, py));
+        if !dense || ringed.insert((px.div_euclid(cell), py.div_euclid(cell))) {
+            chart.draw_series(std::iter::once(Circle::new(p, ring, ring_style)))?;
+            room.fill(
+                Rect {
+                    x0: px - ring,
+                    y0: py - ring,
+                    x1: px + ring,
+                    y1: py + ring,
+                },
+                TAKEN,
+            );
         }
-        let far = if dense {
-            i % label_every == 0 && !labels.iter().any(|&l| near(l, (px, py)))
-        } else {
-            last_label.is_none_or(|l| !near(l, (px, py)))
-        };
-        if far {
-            // Up and to the left of the joint, off the line that leaves it to the right.
-            let offset = (-(m.tick * 0.6) as i32, -(m.tick * 0.6) as i32);
-            chart.draw_series(std::iter::once(
-                EmptyElement::at(p)
-                    + Text::new(
-                        format!("J{} · {} m", joint.index, short_number(joint.s)),
-                        offset,
-                        label_style.clone(),
-                    ),
+    }
+    let total = data.sample_count().max(1);
+    let line_w = m.line + 1;
+    // Spirals last, over the tangents and curves they join.
+    for spirals in [false, true] {
+        for run in data
+            .runs
+            .iter()
+            .filter(|r| (r.kind == SegmentKind::Spiral) == spirals)
+        {
+            let color = kind_color(colors, run.kind);
+            // About four points per pixel column over the whole track, shared by the runs.
+            let budget = (4 * pw as usize * run.samples.len()).div_ceil(total);
+            let points: Vec<(f64, f64)> = run
+                .samples
+                .iter()
+                .map(|r| (r.at(Col::X), r.at(Col::Y)))
+                .collect();
+            let points = thin_path(points, budget);
+            let pixels: Vec<(i32, i32)> = points.iter().map(|p| chart.backend_coord(p)).collect();
+            room.trace(&pixels, line_w as i32, LINE);
+            chart.draw_series(LineSeries::new(
+                points,
+                ShapeStyle::from(color).stroke_width(line_w),
             ))?;
-            last_label = Some((px, py));
-            labels.push((px, py));
         }
+    }
+    let label_style = text_style(m.tick, colors.foreground).pos(Pos::new(HPos::Left, VPos::Top));
+    let gap = ring + (m.tick * 0.25) as i32;
+    let pad = (m.tick * 0.15).max(1.0) as i32;
+    let limit = if dense { DENSE_PLAN_LABELS } else { usize::MAX };
+    let mut labels = Vec::new();
+    // Joints closer than this to a labelled one share its label's place: a
+    // spiral, its curve and the spiral out are one place on a long line's
+    // plan, and four labels there would be read as one joint's.
+    let apart = m.tick * 3.0;
+    let mut labelled_at: Vec<(i32, i32)> = Vec::new();
+    for (rank, i) in label_order(&data.joints).into_iter().enumerate() {
+        if labels.len() == limit {
+            break;
+        }
+        let (px, py) = joint_pixels[i];
+        let forced = rank < WORST_LABELS;
+        if !forced
+            && labelled_at
+                .iter()
+                .any(|&(x, y)| f64::from(x - px).hypot(f64::from(y - py)) < apart)
+        {
+            continue;
+        }
+        let joint = &data.joints[i];
+        let text = format!("J{} · {} m", joint.index, short_number(joint.s));
+        let (tw, th) = chart_area.estimate_text_size(&text, &label_style)?;
+        let size = (tw as i32 + 2 * pad, th as i32 + 2 * pad);
+        let Some(rect) = place_label(&room, (px, py), size, gap, forced) else {
+            continue;
+        };
+        labelled_at.push((px, py));
+        room.fill(rect, TAKEN);
+        let (bx, by) = chart_area.get_base_pixel();
+        chart_area.draw_text(
+            &text,
+            &label_style,
+            (rect.x0 + pad - bx, rect.y0 + pad - by),
+        )?;
+        labels.push(JointLabel::of(joint.index, rect));
     }
     let frame = PanelFrame {
         x_range: (x0, x1),
@@ -1064,6 +1537,7 @@ fn draw_plan<DB: DrawingBackend>(
             chart.backend_coord(&(x0, y0)).1,
             chart.backend_coord(&(x0, y1)).1,
         ),
+        clipped: (None, None),
     };
     // Legend: the kinds present, the joints, and the stretch of y if any.
     let style = text_style(m.tick, colors.foreground).pos(Pos::new(HPos::Left, VPos::Center));
@@ -1087,10 +1561,36 @@ fn draw_plan<DB: DrawingBackend>(
         legend_area.draw(&Circle::new(
             (sample / 2, y),
             m.marker + 1,
-            colors.joint.filled(),
+            ShapeStyle::from(colors.joint).stroke_width((m.line / 2).max(1)),
         ))?;
         legend_area.draw_text("joint (index · s)", &style, (x_text, y))?;
         y += row;
+        if labels.len() < data.joint_count {
+            // Say which joints the labels name, so a missing label is not read as a missing joint.
+            let jumps = data.joints.iter().filter_map(|j| j.phi_jump);
+            let ranked = jumps.clone().fold(f64::NEG_INFINITY, f64::max)
+                > jumps.fold(f64::INFINITY, f64::min);
+            let text = format!(
+                "{} of {} joints labelled, {}",
+                labels.len(),
+                data.joint_count,
+                if ranked {
+                    "largest |Δφ_frenet| first"
+                } else {
+                    "where there is room"
+                }
+            );
+            for line in wrap(
+                &legend_area,
+                &text,
+                &style,
+                legend_w.saturating_sub(x_text as u32 + (m.tick * 0.5) as u32),
+            )? {
+                legend_area.draw_text(&line, &style, (x_text, y))?;
+                y += (m.tick * 1.15) as i32;
+            }
+            y += row - (m.tick * 1.15) as i32;
+        }
     }
     if stretch != 1.0 {
         y += row / 2;
@@ -1105,7 +1605,189 @@ fn draw_plan<DB: DrawingBackend>(
             y += (m.tick * 1.15) as i32;
         }
     }
-    Ok(frame)
+    Ok((frame, labels))
+}
+
+/// Labels placed even where every place around the joint touches the line:
+/// the joints with the largest |Δφ_frenet|, which a reader looks for first.
+const WORST_LABELS: usize = 3;
+
+/// The order in which joints get a label: worst first (see [`JointMark::worse_than`]).
+fn label_order(joints: &[JointMark]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..joints.len()).collect();
+    order.sort_by(|&a, &b| {
+        if joints[a].worse_than(&joints[b]) {
+            std::cmp::Ordering::Less
+        } else if joints[b].worse_than(&joints[a]) {
+            std::cmp::Ordering::Greater
+        } else {
+            a.cmp(&b)
+        }
+    });
+    order
+}
+
+/// A rectangle of pixels, `x1` and `y1` excluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn within(&self, outer: &Rect) -> bool {
+        self.x0 >= outer.x0 && self.y0 >= outer.y0 && self.x1 <= outer.x1 && self.y1 <= outer.y1
+    }
+}
+
+/// A cell the centerline passes through.
+const LINE: u8 = 1;
+/// A cell under a joint ring or a label.
+const TAKEN: u8 = 2;
+
+/// Which cells of the plotting area are covered, on a grid of square cells:
+/// label placement tests a rectangle against it in time proportional to its
+/// area, whatever the number of joints.
+struct Occupancy {
+    area: Rect,
+    cell: i32,
+    columns: usize,
+    rows: usize,
+    cells: Vec<u8>,
+}
+
+impl Occupancy {
+    fn new(area: Rect, cell: i32) -> Occupancy {
+        let columns = ((area.x1 - area.x0).max(1) / cell + 1) as usize;
+        let rows = ((area.y1 - area.y0).max(1) / cell + 1) as usize;
+        Occupancy {
+            area,
+            cell,
+            columns,
+            rows,
+            cells: vec![0; columns * rows],
+        }
+    }
+
+    /// The cells a rectangle covers, clamped to the grid.
+    fn cells_of(&self, r: Rect) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+        let col = |x: i32| {
+            ((x - self.area.x0).div_euclid(self.cell)).clamp(0, self.columns as i32) as usize
+        };
+        let row =
+            |y: i32| ((y - self.area.y0).div_euclid(self.cell)).clamp(0, self.rows as i32) as usize;
+        (
+            col(r.x0)
+                ..col(r.x1 - 1)
+                    .max(col(r.x0))
+                    .saturating_add(1)
+                    .min(self.columns),
+            row(r.y0)
+                ..row(r.y1 - 1)
+                    .max(row(r.y0))
+                    .saturating_add(1)
+                    .min(self.rows),
+        )
+    }
+
+    fn fill(&mut self, r: Rect, what: u8) {
+        let (cols, rows) = self.cells_of(r);
+        for y in rows {
+            for x in cols.clone() {
+                self.cells[y * self.columns + x] |= what;
+            }
+        }
+    }
+
+    /// How many cells of `r` hold `what`.
+    fn count(&self, r: Rect, what: u8) -> usize {
+        let (cols, rows) = self.cells_of(r);
+        rows.map(|y| {
+            self.cells[y * self.columns + cols.start..y * self.columns + cols.end]
+                .iter()
+                .filter(|&&c| c & what != 0)
+                .count()
+        })
+        .sum()
+    }
+
+    /// Marks the cells a polyline of `width` pixels passes through.
+    fn trace(&mut self, pixels: &[(i32, i32)], width: i32, what: u8) {
+        let half = (width + 1) / 2;
+        let step = f64::from(self.cell.max(2)) / 2.0;
+        let mut mark = |x: f64, y: f64| {
+            let (x, y) = (x.round() as i32, y.round() as i32);
+            self.fill(
+                Rect {
+                    x0: x - half,
+                    y0: y - half,
+                    x1: x + half + 1,
+                    y1: y + half + 1,
+                },
+                what,
+            );
+        };
+        for (i, &(x, y)) in pixels.iter().enumerate() {
+            let Some(&(nx, ny)) = pixels.get(i + 1) else {
+                mark(f64::from(x), f64::from(y));
+                break;
+            };
+            let (dx, dy) = (f64::from(nx - x), f64::from(ny - y));
+            // Segments far outside the area would only be clamped to its edge: skip them.
+            let n = (dx.hypot(dy) / step).ceil().min(1e5) as usize;
+            for k in 0..n.max(1) {
+                let f = k as f64 / n.max(1) as f64;
+                mark(f64::from(x) + f * dx, f64::from(y) + f * dy);
+            }
+        }
+    }
+}
+
+/// Where a label of `size` pixels goes beside the joint at `at`, `gap`
+/// pixels off it: the first of eight places around the joint (up-left
+/// first) that stays in the plotting area and covers neither the line, a
+/// ring nor a label. `None` if there is none, unless `forced`: then the place
+/// covering the fewest rings and labels, then the least line.
+fn place_label(
+    room: &Occupancy,
+    at: (i32, i32),
+    size: (i32, i32),
+    gap: i32,
+    forced: bool,
+) -> Option<Rect> {
+    let (x, y) = at;
+    let (w, h) = size;
+    let rect = |x0: i32, y0: i32| Rect {
+        x0,
+        y0,
+        x1: x0 + w,
+        y1: y0 + h,
+    };
+    let candidates = [
+        rect(x - gap - w, y - gap - h),
+        rect(x + gap, y - gap - h),
+        rect(x - gap - w, y + gap),
+        rect(x + gap, y + gap),
+        rect(x - gap - w, y - h / 2),
+        rect(x + gap, y - h / 2),
+        rect(x - w / 2, y - gap - h),
+        rect(x - w / 2, y + gap),
+    ];
+    let inside: Vec<Rect> = candidates
+        .into_iter()
+        .filter(|r| r.within(&room.area))
+        .collect();
+    if let Some(free) = inside.iter().find(|r| room.count(**r, LINE | TAKEN) == 0) {
+        return Some(*free);
+    }
+    if !forced {
+        return None;
+    }
+    inside
+        .into_iter()
+        .min_by_key(|r| (room.count(*r, TAKEN), room.count(*r, LINE)))
 }
 
 fn kind_color(colors: &Colors, kind: SegmentKind) -> RGBColor {

@@ -15,7 +15,9 @@
 //! - **runs**: a run shorter than a bucket absorbs the runs after it until it
 //!   is at least a bucket long, so the segments of a dense stretch become one
 //!   line and a jump inside it shows as a vertical step;
-//! - **joint marks**: of the joints in one bucket, the first is kept.
+//! - **joint marks**: of the joints in one bucket, the worst (largest
+//!   |Δφ_frenet|, the first of equals) is kept, so the joints labelled first
+//!   survive the reduction.
 //!
 //! Whenever a bound is exceeded again, that grid's buckets double in width.
 //! Grids start from the first record's s, so a doubled bucket is the union
@@ -373,18 +375,22 @@ impl Thinner {
         self.kept = self.runs.iter().map(|r| r.samples.len()).sum();
     }
 
-    /// Keeps the first mark of each joint-grid bucket, from `marks_clean`.
+    /// Keeps the worst mark of each joint-grid bucket, from `marks_clean`.
+    ///
+    /// The worst of a doubled bucket is the worse of its halves' worst, so
+    /// what is kept does not depend on when the grid was widened.
     fn reduce_marks(&mut self) {
         let from = self.marks_clean.min(self.marks.len());
         let marks: Vec<JointMark> = self.marks.drain(from..).collect();
         for mark in marks {
             let grid = &self.joints;
-            if self
-                .marks
-                .last()
-                .is_none_or(|last| grid.bucket(last.s) != grid.bucket(mark.s))
-            {
-                self.marks.push(mark);
+            match self.marks.last_mut() {
+                Some(last) if grid.bucket(last.s) == grid.bucket(mark.s) => {
+                    if mark.worse_than(last) {
+                        *last = mark;
+                    }
+                }
+                _ => self.marks.push(mark),
             }
         }
         self.marks_clean = self.marks.len();
@@ -563,6 +569,8 @@ mod tests {
                     left_kind: SegmentKind::Tangent,
                     right_kind: SegmentKind::Tangent,
                     position: [k as f64, 0.0, 0.0],
+                    // One joint in 1000 jumps more than the rest.
+                    phi_jump: Some(if k % 1000 == 500 { 1.5 } else { 0.1 }),
                 });
             }
             t.push(record(k as f64, k, 0.0));
@@ -577,6 +585,12 @@ mod tests {
         );
         let kept: usize = runs.iter().map(|r| r.samples.len()).sum();
         assert!(kept <= MAX_RECORDS, "{kept}");
+        // The worst joints outlive the reduction: each is kept over its neighbours.
+        assert_eq!(
+            marks.iter().filter(|m| m.phi_jump == Some(1.5)).count(),
+            100,
+            "of the 100 worst joints"
+        );
         // Runs still follow each other in s, and the jumps to 1 at their joints survive.
         assert!(runs
             .windows(2)
