@@ -60,9 +60,18 @@ pub struct JointMark {
 }
 
 impl JointMark {
-    /// Whether this joint's labels take precedence over `other`'s: a larger
-    /// |Δφ_frenet| first, a known jump before an unknown one, then the earlier joint.
+    /// Whether this joint's labels take precedence over `other`'s: a joint
+    /// of the plan before one between two tangents (whose π/2 Frenet jump at
+    /// a vertical curve is the frame turning vertical, not the plan; see
+    /// [`crate::report::frenet_turns_vertical`]), then a larger |Δφ_frenet|,
+    /// a known jump before an unknown one, then the earlier joint.
     pub fn worse_than(&self, other: &JointMark) -> bool {
+        let straight = |j: &JointMark| {
+            j.left_kind == SegmentKind::Tangent && j.right_kind == SegmentKind::Tangent
+        };
+        if straight(self) != straight(other) {
+            return straight(other);
+        }
         match (self.phi_jump, other.phi_jump) {
             (Some(a), Some(b)) if a != b => a > b,
             (Some(_), None) => true,
@@ -448,5 +457,23 @@ mod tests {
         assert_eq!(nodes_name(Path::new("out/table1.nodes.csv")), "table1");
         assert_eq!(nodes_name(Path::new("survey.csv")), "survey");
         assert_eq!(nodes_name(Path::new("plain")), "plain");
+    }
+
+    #[test]
+    fn spiral_joints_are_labelled_before_vertical_curves_on_straight_track() {
+        let mark = |s, left, right, jump| JointMark {
+            index: 1,
+            s,
+            left_kind: left,
+            right_kind: right,
+            position: [0.0; 3],
+            phi_jump: Some(jump),
+        };
+        use SegmentKind::{Spiral, Tangent};
+        let vertical = mark(10.0, Tangent, Tangent, std::f64::consts::FRAC_PI_2);
+        let spiral = mark(20.0, Tangent, Spiral, 0.1);
+        assert!(spiral.worse_than(&vertical) && !vertical.worse_than(&spiral));
+        let bigger = mark(30.0, Tangent, Spiral, 0.2);
+        assert!(bigger.worse_than(&spiral));
     }
 }
