@@ -80,6 +80,61 @@ pub fn build(
     build_with_progress(input, overrides, out_dir, output, &|_| {})
 }
 
+/// Builds every track of `path` ([`crate::input::read_tracks`]: one for a
+/// table, one per alignment of an IFC or LandXML file, or the one called
+/// `only`) into `out_dir` as one output set: all files of all tracks, or none.
+/// Returns the outcomes in file order, with the imported alignments.
+pub fn build_all(
+    path: &Path,
+    overrides: &SettingsOverride,
+    out_dir: Option<&Path>,
+    output: &OutputOptions,
+    only: Option<&str>,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<(Vec<BuildOutcome>, Vec<crate::import::ImportedAlignment>), Error> {
+    check_formats(output)?;
+    let (inputs, alignments) = crate::input::read_tracks(path, overrides, only)?;
+    let Some(first) = inputs.first() else {
+        return Ok((Vec::new(), alignments));
+    };
+    let lock = OutputLock::acquire(&output_dir(&first.path, out_dir))?;
+    let files = input_files(first);
+    let mut set = OutputSet::new(&lock, &files);
+    let mut outcomes = Vec::with_capacity(inputs.len());
+    for input in inputs {
+        outcomes.push(stage_build(input, &mut set, output, progress)?);
+    }
+    let written = set.commit()?;
+    // Each outcome lists its own files: the set writes them in staging order.
+    let mut written = written.into_iter();
+    for o in &mut outcomes {
+        let n = output_paths(&o.input.name, Path::new(""), output).len();
+        o.written = written.by_ref().take(n).collect();
+    }
+    Ok((outcomes, alignments))
+}
+
+/// Puts each closure of an alignment file on the joint at its station (both
+/// in order of station; a segment start is always a joint, unless the
+/// segment before it was left out as zero-length).
+fn attach_closures(joints: &mut [JointRow], closures: &[(f64, [f64; 2])]) {
+    let mut k = 0;
+    for &(station, misfit) in closures {
+        let tol = 1e-9 * station.abs().max(1.0);
+        while joints
+            .get(k)
+            .is_some_and(|j| j.station.is_some_and(|s| s < station - tol))
+        {
+            k += 1;
+        }
+        if let Some(j) = joints.get_mut(k) {
+            if j.station.is_some_and(|s| (s - station).abs() <= tol) {
+                j.closure = Some(misfit);
+            }
+        }
+    }
+}
+
 /// How far the writing of a build is: node records written so far, and in all
 /// (the node count times the number of formats that write every node).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,7 +229,8 @@ pub fn stage_build(
     }
     let track = Track::new(&input.alignment);
     let mesh = Mesh::new(&track, input.settings.spacing);
-    let joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
+    let mut joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
+    attach_closures(&mut joints, &input.closures);
     let mut nodes = None;
     let mut paths = paths.into_iter();
     // Every format writes every node once.

@@ -14,6 +14,9 @@ use std::path::Path;
 /// message count), the run's metadata and the joints; for a joints report
 /// the joints; for a node file the node count, the s range and the segments.
 pub fn describe(path: &Path) -> Result<String, Error> {
+    if let Some(kind) = crate::import::FileKind::of(path) {
+        return describe_alignments(path, kind);
+    }
     let mut magic = [0u8; 8];
     let mut file = open_input(path)?;
     let n = file.read(&mut magic).map_err(|e| Error::io(path, e))?;
@@ -139,6 +142,79 @@ fn describe_nodes(path: &Path) -> Result<String, Error> {
             "  … {} more segments",
             segment_count as usize - SEGMENTS_LISTED
         );
+    }
+    Ok(out)
+}
+
+/// An IFC or LandXML file's alignments: name, stations and length, the
+/// segment types of each layout, and the closure of the horizontal segments.
+fn describe_alignments(path: &Path, kind: crate::import::FileKind) -> Result<String, Error> {
+    let file = crate::import::read_file(path, kind)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let names = crate::import::output_names(&stem, &file.alignments);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {}, {} {}",
+        path.display(),
+        file.schema,
+        file.alignments.len(),
+        crate::report::plural(file.alignments.len(), "alignment", "alignments")
+    );
+    for (a, name) in file.alignments.iter().zip(&names) {
+        let (first, last) = a.stations();
+        let _ = writeln!(
+            out,
+            "\nalignment {} → {name}.*: stations {} … {} m, {} m in plan",
+            a.label(),
+            format_f64(first),
+            format_f64(last),
+            format_f64(last - first)
+        );
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        for t in &a.horizontal_types {
+            match counts.iter_mut().find(|(n, _)| n == t) {
+                Some((_, c)) => *c += 1,
+                None => counts.push((t.clone(), 1)),
+            }
+        }
+        let types: Vec<String> = counts.iter().map(|(t, c)| format!("{c} {t}")).collect();
+        let _ = writeln!(
+            out,
+            "  horizontal: {} {} ({})",
+            a.horizontal.len(),
+            crate::report::plural(a.horizontal.len(), "segment", "segments"),
+            types.join(", ")
+        );
+        let _ = writeln!(
+            out,
+            "  vertical: {} {}{}",
+            a.vertical.len(),
+            crate::report::plural(a.vertical.len(), "segment", "segments"),
+            if a.vertical.is_empty() { " (flat)" } else { "" }
+        );
+        let _ = writeln!(
+            out,
+            "  cant: {} {}{}",
+            a.cant.len(),
+            crate::report::plural(a.cant.len(), "segment", "segments"),
+            if a.cant.is_empty() { " (none)" } else { "" }
+        );
+        match a.track_input(path, name, &Default::default()) {
+            Ok(input) => {
+                let closures = a.closure(&input.track());
+                let (text, _) = crate::import::closure_report(&a.label(), &closures, 1e-3, 1e-6);
+                for line in text.lines() {
+                    let _ = writeln!(out, "  {line}");
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(out, "  not buildable: {e}");
+            }
+        }
     }
     Ok(out)
 }

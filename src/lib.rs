@@ -14,6 +14,7 @@ pub mod diff;
 pub mod error;
 pub mod export;
 pub mod geometry;
+pub mod import;
 pub mod input;
 pub mod inspect;
 pub mod lv;

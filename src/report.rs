@@ -148,6 +148,7 @@ impl Joint {
             values,
             station: Some(self.station),
             changed: Some(self.changed),
+            closure: None,
         }
     }
 }
@@ -169,6 +170,10 @@ pub struct JointRow {
     pub station: Option<f64>,
     /// Which layouts change here, where the report gives it.
     pub changed: Option<Changed>,
+    /// Of an alignment file: the misfit of the stated start of the
+    /// horizontal segment that starts here against the integrated track,
+    /// position [m] and direction [rad] (`None` elsewhere).
+    pub closure: Option<[f64; 2]>,
 }
 
 /// The sides of a report value, in column order.

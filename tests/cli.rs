@@ -67,8 +67,10 @@ fn build_table1_writes_nodes_and_joints_and_prints_a_summary() {
     let joints = rows(&out.path().join("table1.joints.csv"));
     assert_eq!(joints.len(), 3);
     assert_eq!(&joints[0][..4], ["joint", "s", "left_kind", "right_kind"]);
-    // Keys, 14 quantities (with the rates of SPEC section 4) on three sides, station and changed.
-    assert_eq!(joints[0].len(), 4 + 14 * 3 + 2);
+    // Keys, 14 quantities (with the rates of SPEC section 4) on three sides,
+    // station, changed and the closure (empty for a table).
+    assert_eq!(joints[0].len(), 4 + 14 * 3 + 4);
+    assert_eq!(joints[1][column(&joints, "closure_position")], "");
     assert_eq!(
         joints[1][column(&joints, "changed")],
         "horizontal+vertical+cant"

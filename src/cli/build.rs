@@ -1,7 +1,7 @@
 //! `trackprep build`: one track, one command.
 
 use super::{OutputArgs, SettingsArgs};
-use crate::build::{build_with_progress, Progress};
+use crate::build::{build_all, Progress};
 use crate::report::{summary, warnings, JointLimit};
 use clap::Args;
 use std::path::PathBuf;
@@ -14,13 +14,25 @@ use std::process::ExitCode;
 (left/right limits and jumps at every joint), or <name>.mcap with --format mcap, \
 <name> being the input's file stem, all or none of them. \
 Options given here override the TOML file's [settings]. Transition shapes, vertical \
-laws, stationing and bank interpolation: docs/transitions.md."
+laws, stationing and bank interpolation: docs/transitions.md. An IFC 4.3 or LandXML \
+file gives one set per alignment, <name>.<alignment>.nodes.csv … where it holds \
+several (docs/import.md)."
 )]
 pub struct BuildArgs {
-    /// Track input: a TOML track file (.toml) or a CSV segment table
+    /// Track input: a TOML track file (.toml), a CSV segment table
     /// (columns s [m], curvature [1/m], superelevation [m], optional theta [rad] or grade [-],
-    /// and the shapes of docs/transitions.md: transition, cant_transition, h [m], vertical, c_v [1/m]).
+    /// and the shapes of docs/transitions.md: transition, cant_transition, h [m], vertical, c_v [1/m]),
+    /// an IFC 4.3 file (.ifc) or a LandXML file (.xml); `-` reads a table or TOML file from standard input.
     pub input: PathBuf,
+    /// Of an IFC or LandXML file, build only the alignment of this name.
+    #[arg(long, value_name = "NAME")]
+    pub alignment: Option<String>,
+    /// Warn where an IFC or LandXML segment starts farther than this from the end of the one before it [m].
+    #[arg(long, value_name = "M", default_value_t = 1e-3, value_parser = super::positive)]
+    pub closure_tolerance: f64,
+    /// Warn where an IFC or LandXML segment's start direction differs more than this from the end of the one before it [rad].
+    #[arg(long, value_name = "RAD", default_value_t = 1e-6, value_parser = super::positive)]
+    pub closure_angle: f64,
     /// Folder for the output files [default: the input's folder].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -52,33 +64,60 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
         bar.set_length(p.total);
         bar.set_position(p.done);
     };
-    let outcome = build_with_progress(
+    let built = build_all(
         &args.input,
         &overrides,
         args.out.as_deref(),
         &output,
+        args.alignment.as_deref(),
         &report,
     );
     bar.finish_and_clear();
-    let outcome = outcome?;
-    for warning in warnings(&outcome.input.track()) {
-        note!("trackprep: warning: {}: {warning}", outcome.input.name);
-    }
-    if !args.quiet {
+    let (outcomes, alignments) = built?;
+    let mut text = String::new();
+    for (k, outcome) in outcomes.iter().enumerate() {
+        let track = outcome.input.track();
+        for warning in warnings(&track) {
+            note!("trackprep: warning: {}: {warning}", outcome.input.name);
+        }
+        let closure = alignments.get(k).map(|a| {
+            crate::import::closure_report(
+                &a.label(),
+                &a.closure(&track),
+                args.closure_tolerance,
+                args.closure_angle,
+            )
+        });
+        if let Some((_, closure_warnings)) = &closure {
+            for w in closure_warnings {
+                note!("trackprep: warning: {}: {w}", outcome.input.name);
+            }
+        }
+        if args.quiet {
+            continue;
+        }
         let settings = &outcome.input.settings;
-        let mut text = format!(
+        if k > 0 {
+            text.push('\n');
+        }
+        text.push_str(&format!(
             "{}: {} segments, {} m, {} nodes at ≤ {} m spacing\n",
             outcome.input.name,
             outcome.segments,
             crate::number::format_f64(outcome.length),
             outcome.node_count,
             crate::number::format_f64(settings.spacing)
-        );
+        ));
         for path in &outcome.written {
             text.push_str(&format!("wrote {}\n", path.display()));
         }
+        if let Some((table, _)) = &closure {
+            text.push_str(table);
+        }
         text.push('\n');
         text.push_str(&summary(&outcome.joints, args.joints));
+    }
+    if !args.quiet {
         super::print_out(text)?;
     }
     Ok(ExitCode::SUCCESS)

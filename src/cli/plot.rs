@@ -21,8 +21,11 @@ profile (s, z). Each is written as <out>/<name>.<figure>.<format>; without --out
 created if missing. A node file's left-hand limits at the joints come from <name>.joints.csv beside it, when present."
 )]
 pub struct PlotArgs {
-    /// A track input (.toml or a CSV segment table) or a node file written by `build` (<name>.nodes.csv).
+    /// A track input (.toml, a CSV segment table, an IFC or LandXML file) or a node file written by `build` (<name>.nodes.csv).
     pub input: PathBuf,
+    /// Of an IFC or LandXML file with several alignments, the one to draw.
+    #[arg(long, value_name = "NAME")]
+    pub alignment: Option<String>,
     /// Image formats, comma-separated: svg, png, or svg,png.
     #[arg(
         long,
@@ -78,7 +81,7 @@ pub fn default_dir(input: &Path, name: &str) -> PathBuf {
 /// Runs `trackprep plot`.
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
-    let (data, report) = load(&args.input, args.spacing)?;
+    let (data, report) = load(&args.input, args.spacing, args.alignment.as_deref())?;
     let dir = match &args.out {
         Some(d) => d.clone(),
         None => default_dir(&args.input, &data.name),

@@ -55,14 +55,16 @@ impl FileResult {
     }
 }
 
-/// Whether a folder or glob entry is a survey file: `.csv` or `.toml`, not
-/// hidden, not an output of trackprep.
+/// Whether a folder or glob entry is a survey file: `.csv`, `.toml`, `.ifc`
+/// or `.xml`, not hidden, not an output of trackprep.
 fn is_survey_file(path: &Path) -> bool {
     let Some(name) = path.file_name().map(|n| n.to_string_lossy().to_lowercase()) else {
         return false;
     };
     !name.starts_with('.')
-        && (name.ends_with(".csv") || name.ends_with(".toml"))
+        && (name.ends_with(".csv")
+            || name.ends_with(".toml")
+            || crate::import::FileKind::of(path).is_some())
         && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
 }
 
@@ -180,6 +182,11 @@ fn converted_from(table: &Path, path: &Path) -> bool {
 /// dependency (the rule of `make`), and was converted from this very file
 /// (outputs of another file of the same name are not up to date).
 pub fn up_to_date(path: &Path, options: &Options) -> bool {
+    // An alignment file's outputs are named by its alignments, known only
+    // once it is read, and carry no source stamp: it is always converted.
+    if crate::import::FileKind::of(path).is_some() {
+        return false;
+    }
     let outputs = output_paths(&output_name(path), &options.out_dir, &options.output);
     let Some(oldest_output) = outputs
         .iter()

@@ -50,6 +50,8 @@ pub enum Source {
     Toml,
     /// A CSV file in the named layout (`si`, `metric`, `us`, `mapping`), a table or samples.
     Csv(&'static str, InputKind),
+    /// An IFC or LandXML alignment file: every alignment built, no segment table.
+    Alignment(crate::import::FileKind),
 }
 
 impl std::fmt::Display for Source {
@@ -57,6 +59,8 @@ impl std::fmt::Display for Source {
         match self {
             Source::Toml => f.write_str("toml"),
             Source::Csv(layout, kind) => write!(f, "{kind} ({layout})"),
+            Source::Alignment(crate::import::FileKind::Ifc) => f.write_str("ifc"),
+            Source::Alignment(crate::import::FileKind::LandXml) => f.write_str("landxml"),
         }
     }
 }
@@ -201,6 +205,9 @@ pub fn convert_file(
     inputs: &Inputs,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<(Source, Converted), Failure> {
+    if let Some(kind) = crate::import::FileKind::of(path) {
+        return convert_alignments(path, kind, options, lock, inputs);
+    }
     let ReadSource { source, input, fit } = read_source_with_progress(path, options, progress)?;
     let fail = |error: Error| Failure {
         source: Some(source),
@@ -221,6 +228,43 @@ pub fn convert_file(
             length: outcome.length,
             worst: worst_joint(&outcome.joints, options.worst),
             fit,
+            written,
+        },
+    ))
+}
+
+/// Converts an IFC or LandXML file: every alignment built into the folder
+/// `lock` holds, all of them as one output set (no segment table: the
+/// alignment's shapes and stations are the file's own).
+fn convert_alignments(
+    path: &Path,
+    kind: crate::import::FileKind,
+    options: &Options,
+    lock: &OutputLock,
+    inputs: &Inputs,
+) -> Result<(Source, Converted), Failure> {
+    let source = Source::Alignment(kind);
+    let fail = |error: Error| Failure {
+        source: Some(source),
+        error,
+    };
+    let (tracks, _) = crate::input::read_tracks(path, &options.overrides, None).map_err(fail)?;
+    let mut set = OutputSet::new(lock, inputs);
+    let (mut segments, mut length, mut joints) = (0, 0.0, Vec::new());
+    for input in tracks {
+        let outcome = stage_build(input, &mut set, &options.output, &|_| {}).map_err(fail)?;
+        segments += outcome.segments;
+        length += outcome.length;
+        joints.extend(outcome.joints);
+    }
+    let written = set.commit().map_err(fail)?;
+    Ok((
+        source,
+        Converted {
+            segments,
+            length,
+            worst: worst_joint(&joints, options.worst),
+            fit: None,
             written,
         },
     ))

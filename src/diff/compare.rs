@@ -285,6 +285,7 @@ mod tests {
             values: [[Some(1.0), Some(2.0), Some(1.0)]; QUANTITY_COUNT],
             station: Some(s),
             changed: None,
+            closure: None,
         }
     }
 

@@ -165,6 +165,7 @@ mod tests {
             values,
             station: Some(s),
             changed: None,
+            closure: None,
         }
     }
 

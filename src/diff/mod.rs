@@ -91,6 +91,8 @@ pub enum SourceKind {
     TrackCsv,
     /// The joint records of a trackprep MCAP file.
     Mcap,
+    /// An IFC or LandXML alignment file (one alignment), built in memory.
+    AlignmentFile,
 }
 
 impl SourceKind {
@@ -101,6 +103,7 @@ impl SourceKind {
             SourceKind::TrackToml => "TOML track file",
             SourceKind::TrackCsv => "segment table",
             SourceKind::Mcap => "MCAP file",
+            SourceKind::AlignmentFile => "alignment file",
         }
     }
 }

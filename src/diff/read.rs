@@ -24,6 +24,7 @@ use std::path::Path;
 pub fn read_report(path: &Path) -> Result<Report, Error> {
     match extension(path).as_deref() {
         Some("toml") => read_track_input(path, SourceKind::TrackToml),
+        Some("ifc" | "xml" | "landxml") => read_track_input(path, SourceKind::AlignmentFile),
         Some("mcap") => {
             let (_, joints) = crate::output::mcap::read::read_joints(path)?;
             Ok(Report {

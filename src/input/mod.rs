@@ -364,6 +364,10 @@ pub struct TrackInput {
     pub settings: Settings,
     /// The horizontal, vertical and cant layouts of the rows.
     pub alignment: Alignment,
+    /// Of an alignment file: per horizontal segment start after the first,
+    /// its station and the misfit of its stated start (position [m],
+    /// direction [rad]) against the integrated track, for the joints report.
+    pub closures: Vec<(f64, [f64; 2])>,
 }
 
 impl TrackInput {
@@ -385,6 +389,7 @@ impl TrackInput {
             rows,
             settings,
             alignment,
+            closures: Vec::new(),
         })
     }
 
@@ -418,10 +423,84 @@ pub fn track_of(
     Ok(TrackInput::from_points("points", Path::new("points"), points, settings)?.track())
 }
 
-/// Reads a track input by its extension: `.toml` as a TOML track file, anything else as a CSV segment table.
+/// Every track of an input file: one for a segment table or TOML file, one
+/// per alignment for an IFC or LandXML file (named by
+/// [`crate::import::output_names`]), or only the alignment called `only`.
+/// The imported alignments come with the tracks of alignment files.
+pub fn read_tracks(
+    path: &Path,
+    overrides: &SettingsOverride,
+    only: Option<&str>,
+) -> Result<(Vec<TrackInput>, Vec<crate::import::ImportedAlignment>), Error> {
+    let Some(kind) = crate::import::FileKind::of(path) else {
+        if only.is_some() {
+            return Err(Error::Usage(format!(
+                "--alignment applies to IFC and LandXML files; {} is a segment table",
+                file::display_name(path)
+            )));
+        }
+        return Ok((vec![read_track(path, overrides)?], Vec::new()));
+    };
+    let file = crate::import::read_file(path, kind)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "track".to_string());
+    let names = crate::import::output_names(&stem, &file.alignments);
+    let mut chosen: Vec<(String, crate::import::ImportedAlignment)> =
+        names.into_iter().zip(file.alignments).collect();
+    if let Some(want) = only {
+        let listed: Vec<String> = chosen.iter().map(|(_, a)| a.label()).collect();
+        chosen.retain(|(_, a)| a.name.as_deref() == Some(want));
+        match chosen.len() {
+            1 => chosen[0].0 = stem,
+            0 => {
+                return Err(Error::Usage(format!(
+                    "--alignment {want}: {} has no alignment of that name: it has {}",
+                    path.display(),
+                    listed.join(", ")
+                )))
+            }
+            n => {
+                return Err(Error::Usage(format!(
+                    "--alignment {want}: {} has {n} alignments of that name: expected one",
+                    path.display()
+                )))
+            }
+        }
+    }
+    let inputs = chosen
+        .iter()
+        .map(|(name, a)| a.track_input(path, name, overrides))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((inputs, chosen.into_iter().map(|(_, a)| a).collect()))
+}
+
+/// Reads a track input by its extension: `.toml` as a TOML track file,
+/// `.ifc` and `.xml` as alignment files (which must hold one alignment),
+/// anything else as a CSV segment table.
 ///
 /// `overrides` replace the file's settings before validation.
 pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInput, Error> {
+    if crate::import::FileKind::of(path).is_some() {
+        let (mut inputs, alignments) = read_tracks(path, overrides, None)?;
+        if inputs.len() != 1 {
+            let names: Vec<String> = alignments.iter().map(|a| a.label()).collect();
+            return Err(Error::Usage(format!(
+                "{} has {} alignments ({}): choose one with `trackprep build --alignment NAME`, \
+                 or build them all with `trackprep build`",
+                path.display(),
+                inputs.len(),
+                names.join(", ")
+            )));
+        }
+        let mut input = inputs.remove(0);
+        input.name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "track".to_string());
+        return Ok(input);
+    }
     let is_toml = match file::is_stdin(path) {
         true => looks_like_toml(&read_text(path)?),
         false => {
@@ -476,6 +555,7 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
         rows,
         settings,
         alignment,
+        closures: Vec::new(),
     })
 }
 

@@ -20,7 +20,12 @@ use std::path::{Path, PathBuf};
 pub const JOINT_KEYS: [&str; 4] = ["joint", "s", "left_kind", "right_kind"];
 
 /// The columns that end a joints report after the quantities: the joint's station and which layouts change there.
-pub const JOINT_TRAILERS: [&str; 2] = ["station", "changed"];
+pub const JOINT_TRAILERS: [&str; 4] = [
+    "station",
+    "changed",
+    "closure_position",
+    "closure_direction",
+];
 
 /// Header of `<name>.joints.csv`: `joint,s,left_kind,right_kind`, per
 /// quantity its left, right and jump, then `station,changed`.
@@ -112,6 +117,10 @@ pub fn push_joint_row(text: &mut Vec<u8>, j: &JointRow) {
     text.push(b',');
     if let Some(c) = j.changed {
         text.extend_from_slice(c.name().as_bytes());
+    }
+    for k in 0..2 {
+        text.push(b',');
+        push_opt(text, j.closure.map(|c| c[k]));
     }
     text.push(b'\n');
 }
@@ -271,6 +280,7 @@ struct JointsLayout {
     values: [[Option<usize>; 3]; QUANTITIES.len()],
     station: Option<usize>,
     changed: Option<usize>,
+    closure: [Option<usize>; 2],
     width: usize,
 }
 
@@ -279,6 +289,7 @@ impl JointsLayout {
         let mut keys: [Option<usize>; 4] = [None; 4];
         let mut values = [[None; 3]; QUANTITIES.len()];
         let (mut station, mut changed) = (None, None);
+        let mut closure = [None; 2];
         for (i, name) in names.iter().enumerate() {
             let slot = if let Some(k) = JOINT_KEYS.iter().position(|k| k == name) {
                 &mut keys[k]
@@ -286,6 +297,10 @@ impl JointsLayout {
                 &mut station
             } else if *name == "changed" {
                 &mut changed
+            } else if *name == "closure_position" {
+                &mut closure[0]
+            } else if *name == "closure_direction" {
+                &mut closure[1]
             } else if let Some((q, side)) = value_column(name) {
                 &mut values[q][side]
             } else {
@@ -340,6 +355,7 @@ impl JointsLayout {
             values,
             station,
             changed,
+            closure,
             width: names.len(),
         })
     }
@@ -536,6 +552,24 @@ impl<R: BufRead> JointsReader<R> {
                 ));
             }
         }
+        let mut closure = [None; 2];
+        for (k, name) in ["closure_position", "closure_direction"].iter().enumerate() {
+            if let Some((c, f)) = layout.closure[k].map(|c| (c, row[c])) {
+                if !f.is_empty() {
+                    closure[k] = Some(parse_number(f).map_err(|m| at(c, format!("{name}: {m}")))?);
+                }
+            }
+        }
+        let closure = match closure {
+            [Some(p), Some(d)] => Some([p, d]),
+            [None, None] => None,
+            _ => {
+                return Err(at(
+                    layout.closure[0].or(layout.closure[1]).unwrap_or(0),
+                    "closure_position and closure_direction: expected both or neither".into(),
+                ))
+            }
+        };
         self.previous = Some((s, line));
         Ok(Some(JointRow {
             index,
@@ -545,6 +579,7 @@ impl<R: BufRead> JointsReader<R> {
             values,
             station,
             changed,
+            closure,
         }))
     }
 }
@@ -571,7 +606,8 @@ mod tests {
             Some(CsvKind::Joints)
         );
         assert_eq!(csv_kind("s,curvature,superelevation"), None);
-        assert!(joint_header().ends_with(",phi_linear_rate_jump,station,changed"));
+        assert!(joint_header()
+            .ends_with(",phi_linear_rate_jump,station,changed,closure_position,closure_direction"));
     }
 
     #[test]
@@ -579,7 +615,7 @@ mod tests {
         let text = format!(
             "{}\n1,30.48,tangent,spiral{}\n",
             joint_header(),
-            ",1".repeat(QUANTITIES.len() * 3) + ",30.48,horizontal+cant"
+            ",1".repeat(QUANTITIES.len() * 3) + ",30.48,horizontal+cant,0.002,-1e-5"
         );
         let mut r = JointsReader::new(Path::new("j.csv"), text.as_bytes()).unwrap();
         let row = r.next_row().unwrap().unwrap();
@@ -592,7 +628,15 @@ mod tests {
                 cant: true
             })
         );
+        assert_eq!(row.closure, Some([0.002, -1e-5]));
         assert!(r.next_row().unwrap().is_none());
+        let half = text.replace(",0.002,-1e-5", ",0.002,");
+        let e = JointsReader::new(Path::new("j.csv"), half.as_bytes())
+            .unwrap()
+            .next_row()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("expected both or neither"), "{e}");
         let bad = text.replace("horizontal+cant", "sideways");
         let mut r = JointsReader::new(Path::new("j.csv"), bad.as_bytes()).unwrap();
         let e = r.next_row().unwrap_err().to_string();

@@ -71,17 +71,27 @@ impl ImageFormat {
 
 /// Loads what to plot from a track input (meshed at its spacing, or
 /// `spacing` when given) or from a node file (with the joints report beside
-/// it, `<name>.joints.csv`, for the left-hand limits at the joints).
+/// it, `<name>.joints.csv`, for the left-hand limits at the joints);
+/// `alignment` picks one alignment of an IFC or LandXML file.
 ///
 /// Returns the data and, for a node file, the joints report used, if any.
-pub fn load(path: &Path, spacing: Option<f64>) -> Result<(PlotData, Option<PathBuf>), Error> {
+pub fn load(
+    path: &Path,
+    spacing: Option<f64>,
+    alignment: Option<&str>,
+) -> Result<(PlotData, Option<PathBuf>), Error> {
     match data::input_kind(path)? {
         data::InputKind::Track => {
             let overrides = SettingsOverride {
                 spacing,
                 ..SettingsOverride::default()
             };
-            let input = read_track(path, &overrides)?;
+            let input = match alignment {
+                None => read_track(path, &overrides)?,
+                Some(name) => crate::input::read_tracks(path, &overrides, Some(name))?
+                    .0
+                    .remove(0),
+            };
             let track = input.track();
             let (name, spacing) = (input.name.clone(), input.settings.spacing);
             // The track holds all it needs: free the table before meshing.

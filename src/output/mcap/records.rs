@@ -21,11 +21,13 @@ pub fn joint_to_json(row: &JointRow) -> Value {
     }
     m.insert("station".into(), json!(row.station));
     m.insert("changed".into(), json!(row.changed.map(|c| c.name())));
+    m.insert("closure_position".into(), json!(row.closure.map(|c| c[0])));
+    m.insert("closure_direction".into(), json!(row.closure.map(|c| c[1])));
     Value::Object(m)
 }
 
 /// A joint from its JSON object; `Err` names the missing or malformed field.
-/// Records without `station` or `changed` (older files) read as `None` there.
+/// Records without `station`, `changed` or the closure (older files) read as `None` there.
 pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
     let m = value
         .as_object()
@@ -67,6 +69,22 @@ pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
         }
         Some(_) => return Err("`changed` is not a string".into()),
     };
+    let closure_field = |name: &str| match m.get(name) {
+        Some(v) => number(v, name),
+        None => Ok(None),
+    };
+    let closure = match (
+        closure_field("closure_position")?,
+        closure_field("closure_direction")?,
+    ) {
+        (Some(p), Some(d)) => Some([p, d]),
+        (None, None) => None,
+        _ => {
+            return Err(
+                "`closure_position` and `closure_direction`: expected both or neither".into(),
+            )
+        }
+    };
     Ok(JointRow {
         index,
         s: at,
@@ -75,6 +93,7 @@ pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
         values,
         station,
         changed,
+        closure,
     })
 }
 
@@ -147,8 +166,18 @@ pub fn joint_schema() -> Value {
         "changed".into(),
         json!({"type": ["string", "null"], "description": "which layouts change at the joint: horizontal, vertical, cant, joined by +"}),
     );
+    props.insert(
+        "closure_position".into(),
+        json!({"type": ["number", "null"], "description": "of an alignment file: distance from the integrated track to the stated start of the horizontal segment starting here [m]; null elsewhere"}),
+    );
+    props.insert(
+        "closure_direction".into(),
+        json!({"type": ["number", "null"], "description": "of an alignment file: stated minus integrated direction at the start of the horizontal segment starting here [rad]; null elsewhere"}),
+    );
     required.push("station".into());
     required.push("changed".into());
+    required.push("closure_position".into());
+    required.push("closure_direction".into());
     json!({
         "title": "trackprep.Joint",
         "description": "A joint of the discontinuity report (trackprep joints.csv columns, SI units)",
@@ -192,11 +221,14 @@ mod tests {
                 horizontal: true,
                 ..Changed::default()
             }),
+            closure: None,
         };
         let text = serde_json::to_string(&joint_to_json(&row)).unwrap();
         assert!(text.starts_with("{\"joint\":1,\"s\":30.48,\"left_kind\":\"tangent\""));
         assert!(
-            text.ends_with("\"station\":30.48,\"changed\":\"horizontal\"}"),
+            text.ends_with(
+                "\"station\":30.48,\"changed\":\"horizontal\",\"closure_position\":null,\"closure_direction\":null}"
+            ),
             "{text}"
         );
         let back = joint_from_json(&serde_json::from_str(&text).unwrap()).unwrap();

@@ -1,0 +1,1120 @@
+//! IFC 4.3 alignments (`.ifc`, Part 21): the business logic of every
+//! IfcAlignment — its IfcAlignmentHorizontal, IfcAlignmentVertical and
+//! IfcAlignmentCant layouts and their segments — read into an
+//! [`ImportedFile`] (SPEC section 6).
+//!
+//! The Part 21 syntax is left to `step-io`'s raw parser; this module only
+//! knows the handful of IFC entities an alignment needs, by attribute
+//! position (EXPRESS order of IFC4X3_ADD2). The geometry representation
+//! (IfcCompositeCurve, IfcGradientCurve, …) is not read: it is derived from
+//! the business logic, and the two can disagree in published files.
+//!
+//! Choices where IFC leaves room:
+//! - Stations start at 0 at the first horizontal segment: IFC 4.3 states no
+//!   start station on the alignment itself (only IfcReferent with
+//!   `Pset_Stationing`, not read), and vertical and cant `StartDistAlong`
+//!   count from the horizontal start.
+//! - CUBIC is read as the cubic parabola from a tangent; any other start
+//!   radius is refused, as no source agrees on its meaning.
+//! - A vertical CLOTHOID has no end curvatures in the file: they are taken
+//!   from its neighbours (as the bSI reference converter does) and the one
+//!   not given by a curved neighbour is solved from the end gradient.
+//! - Missing `EndCantLeft`/`EndCantRight` take the start value (CONSTANTCANT
+//!   always does, as published files give it different end values).
+//! - No IfcProject or IfcUnitAssignment: metre and radian.
+
+use super::{ImportedAlignment, ImportedFile, Source, StatedStart};
+use crate::error::{Error, InputError};
+use crate::geometry::alignment::{CantLaw, Element, HorizontalLaw, VerticalLaw};
+use crate::geometry::shape::Shape;
+use std::collections::BTreeMap;
+use std::path::Path;
+use step_io::parser::{Attribute, Graph, RawEntity};
+
+/// The schemas read: IFC 4.3 and its release candidate (as written in FILE_SCHEMA).
+const SCHEMAS: [&str; 3] = ["IFC4X3", "IFC4X3_ADD2", "IFC4X3_RC4"];
+
+/// How deep a unit may be defined through other units (a cycle or a chain
+/// longer than this is refused).
+const MAX_UNIT_DEPTH: usize = 8;
+
+/// Read an IFC 4.3 file's alignments. `path` is only used in messages.
+///
+/// # Errors
+///
+/// An [`Error::Input`] at the offending entity's line: a Part 21 syntax
+/// error, a schema other than IFC4X3, IFC4X3_ADD2 or IFC4X3_RC4, a dangling
+/// reference, a missing or ill-typed attribute, a negative length, an
+/// unknown unit or PredefinedType.
+pub fn read(path: &Path, text: &str) -> Result<ImportedFile, Error> {
+    let graph = step_io::parser::parse(text.as_bytes()).map_err(|e| {
+        let (line, column) = parse_error_position(&e);
+        InputError::new(
+            path,
+            line,
+            column,
+            format!("not a readable IFC (STEP Part 21) file: {e}"),
+        )
+    })?;
+    let schema = check_schema(path, &graph)?;
+    let file = File::new(path, &graph);
+    let units = file.units()?;
+    let mut alignments = Vec::new();
+    for ent in file.all("IFCALIGNMENT") {
+        alignments.push(file.alignment(ent, &units)?);
+    }
+    Ok(ImportedFile { schema, alignments })
+}
+
+/// The line and column a parse error names (0 where it names none).
+fn parse_error_position(e: &step_io::Error) -> (u64, u64) {
+    let span = match e {
+        step_io::Error::Lex(l) => Some(l.span),
+        step_io::Error::UnexpectedToken { span, .. }
+        | step_io::Error::MalformedFileSchema { span }
+        | step_io::Error::InvalidAttributePosition { span, .. }
+        | step_io::Error::NestingTooDeep { span }
+        | step_io::Error::TooLarge { span } => Some(*span),
+        step_io::Error::DuplicateEntityId { line, .. } => return (u64::from(*line), 0),
+        _ => None,
+    };
+    span.map_or((0, 0), |s| (u64::from(s.line), u64::from(s.column)))
+}
+
+/// The FILE_SCHEMA name, if it is one of [`SCHEMAS`]. step-io identifies
+/// only the STEP APs and reports IFC as `Other`, keeping the names as
+/// written, which is all that is needed here.
+fn check_schema(path: &Path, graph: &Graph) -> Result<String, Error> {
+    let line = graph
+        .header
+        .iter()
+        .find_map(|h| match h {
+            RawEntity::Simple { name, span, .. } if name == "FILE_SCHEMA" => {
+                Some(u64::from(span.line))
+            }
+            _ => None,
+        })
+        .unwrap_or(0);
+    let names: Vec<String> = graph
+        .schema
+        .raw
+        .iter()
+        .map(|s| s.trim().to_ascii_uppercase())
+        .collect();
+    match names.iter().find(|n| SCHEMAS.contains(&n.as_str())) {
+        Some(n) => Ok(n.clone()),
+        None => Err(InputError::new(
+            path,
+            line,
+            0,
+            format!(
+                "FILE_SCHEMA {}: expected one of {} (IFC 4.3)",
+                if names.is_empty() {
+                    "(none)".to_string()
+                } else {
+                    format!("`{}`", names.join(", "))
+                },
+                SCHEMAS.join(", ")
+            ),
+        )
+        .into()),
+    }
+}
+
+/// An entity instance of the file: id, keyword, attributes, line, column.
+#[derive(Clone, Copy)]
+struct Ent<'a> {
+    id: u64,
+    name: &'a str,
+    attrs: &'a [Attribute],
+    line: u64,
+    column: u64,
+}
+
+impl Ent<'_> {
+    fn source(&self) -> Source {
+        Source::Entity {
+            id: self.id,
+            line: self.line,
+        }
+    }
+}
+
+/// Conversion factors of the file's units to m and rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Units {
+    length: f64,
+    angle: f64,
+}
+
+/// The file being read, with lookups that turn every problem into an
+/// [`InputError`] at the entity concerned.
+struct File<'a> {
+    path: &'a Path,
+    graph: &'a Graph,
+    /// IfcRelNests by RelatingObject: (relationship id, RelatedObjects), in id order.
+    nests: BTreeMap<u64, Vec<(u64, Vec<u64>)>>,
+}
+
+/// A value an attribute holds, seen through any typed wrapper such as `IFCLENGTHMEASURE(5.)`.
+fn plain(a: &Attribute) -> &Attribute {
+    let mut a = a;
+    // Typed parameters nest at most as deep as the parser allows (64).
+    while let Attribute::Typed { value, .. } = a {
+        a = value;
+    }
+    a
+}
+
+/// An attribute as a short text for messages.
+fn show(a: &Attribute) -> String {
+    match plain(a) {
+        Attribute::Integer(i) => i.to_string(),
+        Attribute::Real(r) => r.to_string(),
+        Attribute::String(s) => format!("'{}'", crate::error::excerpt(s)),
+        Attribute::Enum(e) => format!(".{}.", crate::error::excerpt(e)),
+        Attribute::Binary(_) => "a binary".into(),
+        Attribute::EntityRef(r) => format!("#{r}"),
+        Attribute::Unset => "$".into(),
+        Attribute::Derived => "*".into(),
+        Attribute::List(_) => "a list".into(),
+        Attribute::Typed { .. } => "a typed value".into(),
+    }
+}
+
+impl<'a> File<'a> {
+    fn new(path: &'a Path, graph: &'a Graph) -> Self {
+        let mut nests: BTreeMap<u64, Vec<(u64, Vec<u64>)>> = BTreeMap::new();
+        for ent in graph.entities.values() {
+            if let RawEntity::Simple {
+                id,
+                name,
+                attributes,
+                ..
+            } = ent
+            {
+                if name != "IFCRELNESTS" {
+                    continue;
+                }
+                let (Some(Attribute::EntityRef(parent)), Some(Attribute::List(children))) =
+                    (attributes.get(4).map(plain), attributes.get(5).map(plain))
+                else {
+                    // Checked where it matters: a broken nest simply nests nothing here.
+                    continue;
+                };
+                let children = children
+                    .iter()
+                    .filter_map(|c| match plain(c) {
+                        Attribute::EntityRef(r) => Some(*r),
+                        _ => None,
+                    })
+                    .collect();
+                nests.entry(*parent).or_default().push((*id, children));
+            }
+        }
+        File { path, graph, nests }
+    }
+
+    fn error(&self, ent: &Ent, message: String) -> Error {
+        InputError::new(
+            self.path,
+            ent.line,
+            ent.column,
+            format!("#{} {}: {message}", ent.id, ent.name),
+        )
+        .into()
+    }
+
+    fn ent(&self, raw: &'a RawEntity) -> Ent<'a> {
+        let span = raw.span();
+        let (name, attrs): (&str, &[Attribute]) = match raw {
+            RawEntity::Simple {
+                name, attributes, ..
+            } => (name, attributes),
+            // A complex instance is none of the entities read here.
+            RawEntity::Complex { .. } => ("(complex instance)", &[]),
+        };
+        Ent {
+            id: raw.id(),
+            name,
+            attrs,
+            line: u64::from(span.line),
+            column: u64::from(span.column),
+        }
+    }
+
+    /// Every simple entity called `keyword`, in file order.
+    fn all(&self, keyword: &str) -> Vec<Ent<'a>> {
+        let mut out: Vec<Ent<'a>> = self
+            .graph
+            .entities
+            .values()
+            .filter(|e| matches!(e, RawEntity::Simple { name, .. } if name == keyword))
+            .map(|e| self.ent(e))
+            .collect();
+        out.sort_by_key(|e| (e.line, e.column));
+        out
+    }
+
+    /// The entity attribute `index` (called `what`) of `from` refers to, which must be one of `expected`.
+    fn follow(
+        &self,
+        from: &Ent,
+        index: usize,
+        what: &str,
+        expected: &[&str],
+    ) -> Result<Ent<'a>, Error> {
+        let r = match from.attrs.get(index).map(plain) {
+            Some(Attribute::EntityRef(r)) => *r,
+            Some(a) => {
+                return Err(self.error(
+                    from,
+                    format!(
+                        "{what} {}: expected a reference to {}",
+                        show(a),
+                        expected.join(" or ")
+                    ),
+                ))
+            }
+            None => {
+                return Err(self.error(
+                    from,
+                    format!(
+                        "{what} missing: expected a reference to {}",
+                        expected.join(" or ")
+                    ),
+                ))
+            }
+        };
+        self.resolve(from, r, what, expected)
+    }
+
+    fn resolve(&self, from: &Ent, r: u64, what: &str, expected: &[&str]) -> Result<Ent<'a>, Error> {
+        let Some(raw) = self.graph.get(r) else {
+            return Err(self.error(
+                from,
+                format!(
+                    "{what} #{r}: no such entity in the file: expected {}",
+                    expected.join(" or ")
+                ),
+            ));
+        };
+        let target = self.ent(raw);
+        if !expected.is_empty() && !expected.contains(&target.name) {
+            return Err(self.error(
+                from,
+                format!(
+                    "{what} #{r} is {}: expected {}",
+                    target.name,
+                    expected.join(" or ")
+                ),
+            ));
+        }
+        Ok(target)
+    }
+
+    /// A real number attribute (an integer is accepted as one); `None` where unset.
+    fn opt_real(&self, ent: &Ent, index: usize, what: &str) -> Result<Option<f64>, Error> {
+        let value = match ent.attrs.get(index).map(plain) {
+            None | Some(Attribute::Unset) => return Ok(None),
+            Some(Attribute::Real(r)) => *r,
+            Some(Attribute::Integer(i)) => *i as f64,
+            Some(a) => {
+                return Err(self.error(ent, format!("{what} {}: expected a number", show(a))))
+            }
+        };
+        if !value.is_finite() {
+            return Err(self.error(ent, format!("{what} {value}: expected a finite number")));
+        }
+        Ok(Some(value))
+    }
+
+    fn real(&self, ent: &Ent, index: usize, what: &str) -> Result<f64, Error> {
+        self.opt_real(ent, index, what)?
+            .ok_or_else(|| self.error(ent, format!("{what} missing ($): expected a number")))
+    }
+
+    /// A length attribute in m, `factor` m per file unit; it must be ≥ 0 if `non_negative`.
+    fn length(
+        &self,
+        ent: &Ent,
+        index: usize,
+        what: &str,
+        factor: f64,
+        non_negative: bool,
+    ) -> Result<f64, Error> {
+        let v = self.real(ent, index, what)?;
+        self.check_length(ent, what, v, factor, non_negative)
+    }
+
+    fn check_length(
+        &self,
+        ent: &Ent,
+        what: &str,
+        v: f64,
+        factor: f64,
+        non_negative: bool,
+    ) -> Result<f64, Error> {
+        if non_negative && v < 0.0 {
+            return Err(self.error(ent, format!("{what} {v}: expected a length ≥ 0")));
+        }
+        let m = v * factor;
+        if !m.is_finite() {
+            return Err(self.error(
+                ent,
+                format!("{what} {v}: expected a length of finite size in metres"),
+            ));
+        }
+        Ok(m)
+    }
+
+    fn enumeration(&self, ent: &Ent<'a>, index: usize, what: &str) -> Result<&'a str, Error> {
+        match ent.attrs.get(index).map(plain) {
+            Some(Attribute::Enum(e)) => Ok(e.as_str()),
+            Some(a) => Err(self.error(
+                ent,
+                format!("{what} {}: expected an enumeration value", show(a)),
+            )),
+            None => Err(self.error(
+                ent,
+                format!("{what} missing: expected an enumeration value"),
+            )),
+        }
+    }
+
+    /// The objects nested under `parent` (IfcRelNests), in the order the
+    /// relationships list them.
+    fn nested(&self, parent: &Ent) -> Result<Vec<Ent<'a>>, Error> {
+        let mut out = Vec::new();
+        for (rel, children) in self.nests.get(&parent.id).into_iter().flatten() {
+            let rel = match self.graph.get(*rel) {
+                Some(r) => self.ent(r),
+                None => continue,
+            };
+            for &c in children {
+                out.push(self.resolve(&rel, c, "RelatedObjects", &[])?);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The units of the (first) IfcProject.
+    fn units(&self) -> Result<Units, Error> {
+        let mut units = Units {
+            length: 1.0,
+            angle: 1.0,
+        };
+        let Some(project) = self.all("IFCPROJECT").into_iter().next() else {
+            return Ok(units);
+        };
+        if matches!(
+            project.attrs.get(8).map(plain),
+            None | Some(Attribute::Unset)
+        ) {
+            return Ok(units);
+        }
+        let assignment = self.follow(&project, 8, "UnitsInContext", &["IFCUNITASSIGNMENT"])?;
+        let list = match assignment.attrs.first().map(plain) {
+            Some(Attribute::List(l)) => l,
+            _ => return Err(self.error(&assignment, "Units: expected a list of units".into())),
+        };
+        for item in list {
+            let Attribute::EntityRef(r) = plain(item) else {
+                return Err(self.error(
+                    &assignment,
+                    format!("Units {}: expected a reference to a unit", show(item)),
+                ));
+            };
+            let unit = self.resolve(&assignment, *r, "Units", &[])?;
+            if !matches!(
+                unit.name,
+                "IFCSIUNIT" | "IFCCONVERSIONBASEDUNIT" | "IFCCONVERSIONBASEDUNITWITHOFFSET"
+            ) {
+                // Derived and monetary units do not concern an alignment.
+                continue;
+            }
+            match self.enumeration(&unit, 1, "UnitType")? {
+                "LENGTHUNIT" => units.length = self.unit_factor(&unit, "LENGTHUNIT", 0)?,
+                "PLANEANGLEUNIT" => units.angle = self.unit_factor(&unit, "PLANEANGLEUNIT", 0)?,
+                _ => {}
+            }
+        }
+        Ok(units)
+    }
+
+    /// The SI value of one `unit` of type `kind` (m or rad).
+    fn unit_factor(&self, unit: &Ent, kind: &str, depth: usize) -> Result<f64, Error> {
+        if depth > MAX_UNIT_DEPTH {
+            return Err(self.error(unit, format!("defined through more than {MAX_UNIT_DEPTH} other units: expected a unit defined from an SI unit")));
+        }
+        let unit_type = self.enumeration(unit, 1, "UnitType")?;
+        if unit_type != kind {
+            return Err(self.error(unit, format!("UnitType .{unit_type}.: expected .{kind}.")));
+        }
+        match unit.name {
+            "IFCSIUNIT" => {
+                let base = self.enumeration(unit, 3, "Name")?;
+                match (kind, base) {
+                    ("LENGTHUNIT", "METRE") | ("PLANEANGLEUNIT", "RADIAN") => {}
+                    _ => {
+                        let expected = if kind == "LENGTHUNIT" {
+                            ".METRE."
+                        } else {
+                            ".RADIAN."
+                        };
+                        return Err(self.error(
+                            unit,
+                            format!("Name .{base}.: expected {expected} for a {kind}"),
+                        ));
+                    }
+                }
+                let prefix = match unit.attrs.get(2).map(plain) {
+                    None | Some(Attribute::Unset) => return Ok(1.0),
+                    Some(_) => self.enumeration(unit, 2, "Prefix")?,
+                };
+                let exponent = match prefix {
+                    "EXA" => 18,
+                    "PETA" => 15,
+                    "TERA" => 12,
+                    "GIGA" => 9,
+                    "MEGA" => 6,
+                    "KILO" => 3,
+                    "HECTO" => 2,
+                    "DECA" => 1,
+                    "DECI" => -1,
+                    "CENTI" => -2,
+                    "MILLI" => -3,
+                    "MICRO" => -6,
+                    "NANO" => -9,
+                    "PICO" => -12,
+                    "FEMTO" => -15,
+                    "ATTO" => -18,
+                    p => {
+                        return Err(self.error(
+                            unit,
+                            format!(
+                                "Prefix .{p}.: expected an SI prefix such as .MILLI. or .KILO."
+                            ),
+                        ))
+                    }
+                };
+                Ok(10f64.powi(exponent))
+            }
+            "IFCCONVERSIONBASEDUNIT" | "IFCCONVERSIONBASEDUNITWITHOFFSET" => {
+                let measure = self.follow(unit, 3, "ConversionFactor", &["IFCMEASUREWITHUNIT"])?;
+                let value = self.real(&measure, 0, "ValueComponent")?;
+                let of = self.follow(
+                    &measure,
+                    1,
+                    "UnitComponent",
+                    &[
+                        "IFCSIUNIT",
+                        "IFCCONVERSIONBASEDUNIT",
+                        "IFCCONVERSIONBASEDUNITWITHOFFSET",
+                    ],
+                )?;
+                let factor = value * self.unit_factor(&of, kind, depth + 1)?;
+                if !(factor.is_finite() && factor > 0.0) {
+                    return Err(self.error(
+                        &measure,
+                        format!("ValueComponent {value}: expected a conversion factor > 0"),
+                    ));
+                }
+                Ok(factor)
+            }
+            other => Err(self.error(
+                unit,
+                format!("{other} is not a unit: expected IFCSIUNIT or IFCCONVERSIONBASEDUNIT"),
+            )),
+        }
+    }
+
+    /// One IfcAlignment and its layouts.
+    fn alignment(&self, ent: Ent<'a>, units: &Units) -> Result<ImportedAlignment, Error> {
+        let name = match ent.attrs.get(2).map(plain) {
+            Some(Attribute::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        let mut out = ImportedAlignment {
+            name,
+            source: ent.source(),
+            horizontal: Vec::new(),
+            horizontal_types: Vec::new(),
+            vertical: Vec::new(),
+            cant: Vec::new(),
+            origin: [0.0; 3],
+            heading: 0.0,
+            cant_base: None,
+            starts: Vec::new(),
+        };
+        let (mut horizontal, mut vertical, mut cant) = (None, None, None);
+        for child in self.nested(&ent)? {
+            let slot = match child.name {
+                "IFCALIGNMENTHORIZONTAL" => &mut horizontal,
+                "IFCALIGNMENTVERTICAL" => &mut vertical,
+                "IFCALIGNMENTCANT" => &mut cant,
+                // Referents, child alignments and the like carry no layout.
+                _ => continue,
+            };
+            if let Some(first) = slot.replace(child) {
+                let first: Ent = first;
+                return Err(self.error(
+                    &ent,
+                    format!(
+                        "nests both #{} and #{} {}: expected one layout of each kind",
+                        first.id, child.id, child.name
+                    ),
+                ));
+            }
+        }
+        if let Some(h) = horizontal {
+            self.horizontal(&h, units, &mut out)?;
+        }
+        if let Some(v) = vertical {
+            let first = out.horizontal.first().map_or(0.0, |e| e.start);
+            let (elements, z) = self.vertical(&v, units, first)?;
+            out.vertical = elements;
+            out.origin[2] = z;
+        }
+        if let Some(c) = cant {
+            let b = self.length(&c, 7, "RailHeadDistance", units.length, true)?;
+            if b <= 0.0 {
+                return Err(self.error(&c, format!("RailHeadDistance {b}: expected a length > 0")));
+            }
+            out.cant_base = Some(b);
+            out.cant = self.cant(&c, units)?;
+        }
+        Ok(out)
+    }
+
+    /// The design parameters of the segments nested under `layout`, which must be of type `kind`.
+    fn segments(&self, layout: &Ent, kind: &str) -> Result<Vec<Ent<'a>>, Error> {
+        let mut out = Vec::new();
+        for seg in self.nested(layout)? {
+            if seg.name != "IFCALIGNMENTSEGMENT" {
+                return Err(self.error(
+                    layout,
+                    format!(
+                        "nests #{} {}: expected IFCALIGNMENTSEGMENT",
+                        seg.id, seg.name
+                    ),
+                ));
+            }
+            out.push(self.follow(&seg, 7, "DesignParameters", &[kind])?);
+        }
+        Ok(out)
+    }
+
+    fn horizontal(
+        &self,
+        layout: &Ent,
+        units: &Units,
+        out: &mut ImportedAlignment,
+    ) -> Result<(), Error> {
+        let mut station = 0.0;
+        let curvature = |seg: &Ent, index: usize, what: &str| -> Result<f64, Error> {
+            let r = self.length(seg, index, what, units.length, false)?;
+            // R = 0 stands for an infinite radius.
+            let c = if r == 0.0 { 0.0 } else { 1.0 / r };
+            if !c.is_finite() {
+                return Err(self.error(
+                    seg,
+                    format!("{what} {r}: expected a radius of finite curvature"),
+                ));
+            }
+            Ok(c)
+        };
+        for seg in self.segments(layout, "IFCALIGNMENTHORIZONTALSEGMENT")? {
+            let point = self.follow(&seg, 2, "StartPoint", &["IFCCARTESIANPOINT"])?;
+            let coords = match point.attrs.first().map(plain) {
+                Some(Attribute::List(l)) => l,
+                _ => {
+                    return Err(
+                        self.error(&point, "Coordinates: expected a list of 2 numbers".into())
+                    )
+                }
+            };
+            let mut xy = [0.0; 2];
+            for (i, c) in xy.iter_mut().enumerate() {
+                let what = if i == 0 { "x" } else { "y" };
+                *c = match coords.get(i).map(plain) {
+                    Some(Attribute::Real(v)) => *v,
+                    Some(Attribute::Integer(v)) => *v as f64,
+                    Some(a) => {
+                        return Err(self.error(
+                            &point,
+                            format!("Coordinates {what} {}: expected a number", show(a)),
+                        ))
+                    }
+                    None => {
+                        return Err(self.error(
+                            &point,
+                            format!("Coordinates {what} missing: expected a number"),
+                        ))
+                    }
+                };
+                *c = self.check_length(&point, what, *c, units.length, false)?;
+            }
+            let direction = self.real(&seg, 3, "StartDirection")? * units.angle;
+            let c0 = curvature(&seg, 4, "StartRadiusOfCurvature")?;
+            let c1 = curvature(&seg, 5, "EndRadiusOfCurvature")?;
+            let length = self.length(&seg, 6, "SegmentLength", units.length, true)?;
+            let h = match self.opt_real(&seg, 7, "GravityCenterLineHeight")? {
+                Some(v) => {
+                    self.check_length(&seg, "GravityCenterLineHeight", v, units.length, true)?
+                }
+                None => 0.0,
+            };
+            let kind = self.enumeration(&seg, 8, "PredefinedType")?;
+            let shaped = |start: f64, end: f64, shape: Shape| HorizontalLaw::Shaped {
+                start,
+                end,
+                shape,
+                h: 0.0,
+            };
+            let law = match kind {
+                "LINE" => shaped(0.0, 0.0, Shape::Linear),
+                "CIRCULARARC" => {
+                    if c0 == 0.0 {
+                        return Err(self.error(&seg, "CIRCULARARC with StartRadiusOfCurvature 0 (infinite): expected a radius ≠ 0".into()));
+                    }
+                    shaped(c0, c0, Shape::Linear)
+                }
+                "CLOTHOID" => shaped(c0, c1, Shape::Linear),
+                "BLOSSCURVE" => shaped(c0, c1, Shape::Bloss),
+                "COSINECURVE" => shaped(c0, c1, Shape::Cosine),
+                "SINECURVE" => shaped(c0, c1, Shape::Sine),
+                "HELMERTCURVE" => shaped(c0, c1, Shape::Helmert),
+                // Without GravityCenterLineHeight the plain 7th-order law (h = 0), as IfcOpenShell reads it.
+                "VIENNESEBEND" => HorizontalLaw::Shaped { start: c0, end: c1, shape: Shape::Viennese, h },
+                "CUBIC" => {
+                    if c0 != 0.0 {
+                        return Err(self.error(&seg, format!(
+                            "CUBIC with StartRadiusOfCurvature {}: expected 0 (a cubic parabola from a tangent; other cubics are not read, as their definition is disputed)",
+                            1.0 / c0 / units.length
+                        )));
+                    }
+                    if c1 == 0.0 {
+                        return Err(self.error(&seg, "CUBIC with EndRadiusOfCurvature 0 (infinite): expected a radius ≠ 0".into()));
+                    }
+                    HorizontalLaw::Cubic { end: c1 }
+                }
+                other => {
+                    return Err(self.error(&seg, format!(
+                        "PredefinedType .{other}.: expected LINE, CIRCULARARC, CLOTHOID, CUBIC, HELMERTCURVE, BLOSSCURVE, COSINECURVE, SINECURVE or VIENNESEBEND"
+                    )))
+                }
+            };
+            if length == 0.0 {
+                // The closing segment the concept template requires, or an empty one.
+                continue;
+            }
+            if out.horizontal.is_empty() {
+                out.origin[0] = xy[0];
+                out.origin[1] = xy[1];
+                out.heading = direction;
+            }
+            let end = station + length;
+            out.horizontal.push(Element {
+                start: station,
+                end,
+                law,
+            });
+            out.horizontal_types.push(kind.to_string());
+            out.starts.push(StatedStart {
+                station,
+                point: xy,
+                direction,
+                source: seg.source(),
+            });
+            station = end;
+        }
+        Ok(())
+    }
+
+    /// The vertical elements and the height at station `first` (the
+    /// profile's start height carried back at its start gradient, as
+    /// [`super::ImportedAlignment::track_input`] fills a gap before it).
+    fn vertical(
+        &self,
+        layout: &Ent,
+        units: &Units,
+        first: f64,
+    ) -> Result<(Vec<Element<VerticalLaw>>, f64), Error> {
+        let mut out = Vec::new();
+        let mut kinds = Vec::new();
+        let mut z = None;
+        for seg in self.segments(layout, "IFCALIGNMENTVERTICALSEGMENT")? {
+            let start = self.length(&seg, 2, "StartDistAlong", units.length, false)?;
+            let length = self.length(&seg, 3, "HorizontalLength", units.length, true)?;
+            let height = self.length(&seg, 4, "StartHeight", units.length, false)?;
+            let g0 = self.real(&seg, 5, "StartGradient")?;
+            let g1 = self.real(&seg, 6, "EndGradient")?;
+            let kind = self.enumeration(&seg, 8, "PredefinedType")?;
+            let (t0, t1) = (g0.atan(), g1.atan());
+            let law = match kind {
+                "CONSTANTGRADIENT" => VerticalLaw::Arc { start: t0, end: t0 },
+                // A circle in the (u, z) plane: in horizontal stationing the
+                // Arc law has sin θ linear in u, which is that circle.
+                "CIRCULARARC" => VerticalLaw::Arc { start: t0, end: t1 },
+                "PARABOLICARC" => VerticalLaw::Parabola { start: g0, end: g1 },
+                // End curvatures are filled in below, from the neighbours.
+                "CLOTHOID" => VerticalLaw::Clothoid { start: t0, c_v_start: 0.0, c_v_end: 0.0 },
+                other => {
+                    return Err(self.error(&seg, format!(
+                        "PredefinedType .{other}.: expected CONSTANTGRADIENT, CIRCULARARC, PARABOLICARC or CLOTHOID"
+                    )))
+                }
+            };
+            if z.is_none() {
+                z = Some(height - g0 * (start - first));
+            }
+            let end = start + length;
+            if length == 0.0 || end <= start {
+                continue;
+            }
+            out.push(Element { start, end, law });
+            kinds.push((seg, t1));
+        }
+        for i in 0..out.len() {
+            let VerticalLaw::Clothoid { start: t0, .. } = out[i].law else {
+                continue;
+            };
+            let (seg, t1) = kinds[i];
+            let l = out[i].length();
+            // C_V of a neighbour at the joint; None where it is not a curve of known curvature.
+            let neighbour = |e: Option<&Element<VerticalLaw>>, at_end: bool| -> Option<f64> {
+                let e = e?;
+                let v = crate::geometry::laws::Vertical::new(
+                    e,
+                    crate::geometry::alignment::Stationing::Horizontal,
+                );
+                let c = v.at(if at_end { e.end } else { e.start }).c_v;
+                (c != 0.0 && !matches!(e.law, VerticalLaw::Clothoid { .. })).then_some(c)
+            };
+            // With C_V linear in u, sin θ1 = sin θ0 + L (c0 + c1)/2.
+            let sum = 2.0 * (t1.sin() - t0.sin()) / l;
+            let (c0, c1) = match (
+                neighbour(i.checked_sub(1).and_then(|j| out.get(j)), true),
+                neighbour(out.get(i + 1), false),
+            ) {
+                (Some(c0), _) => (c0, sum - c0),
+                (None, Some(c1)) => (sum - c1, c1),
+                // From a constant gradient (or the start).
+                (None, None) => (0.0, sum),
+            };
+            if !(c0.is_finite() && c1.is_finite()) {
+                return Err(self.error(
+                    &seg,
+                    "CLOTHOID: expected a finite vertical curvature".into(),
+                ));
+            }
+            out[i].law = VerticalLaw::Clothoid {
+                start: t0,
+                c_v_start: c0,
+                c_v_end: c1,
+            };
+        }
+        Ok((out, z.unwrap_or(0.0)))
+    }
+
+    fn cant(&self, layout: &Ent, units: &Units) -> Result<Vec<Element<CantLaw>>, Error> {
+        let mut out = Vec::new();
+        for seg in self.segments(layout, "IFCALIGNMENTCANTSEGMENT")? {
+            let start = self.length(&seg, 2, "StartDistAlong", units.length, false)?;
+            let length = self.length(&seg, 3, "HorizontalLength", units.length, true)?;
+            let left0 = self.length(&seg, 4, "StartCantLeft", units.length, false)?;
+            let right0 = self.length(&seg, 6, "StartCantRight", units.length, false)?;
+            let end_value = |index: usize, what: &str, start: f64| -> Result<f64, Error> {
+                match self.opt_real(&seg, index, what)? {
+                    Some(v) => self.check_length(&seg, what, v, units.length, false),
+                    None => Ok(start),
+                }
+            };
+            let left1 = end_value(5, "EndCantLeft", left0)?;
+            let right1 = end_value(7, "EndCantRight", right0)?;
+            let kind = self.enumeration(&seg, 8, "PredefinedType")?;
+            let (e0, e1) = (right0 - left0, right1 - left1);
+            let shape = match kind {
+                "CONSTANTCANT" => Shape::Linear,
+                "LINEARTRANSITION" => Shape::Linear,
+                "HELMERTCURVE" => Shape::Helmert,
+                "BLOSSCURVE" => Shape::Bloss,
+                "COSINECURVE" => Shape::Cosine,
+                "SINECURVE" => Shape::Sine,
+                "VIENNESEBEND" => Shape::Viennese,
+                other => {
+                    return Err(self.error(&seg, format!(
+                        "PredefinedType .{other}.: expected CONSTANTCANT, LINEARTRANSITION, HELMERTCURVE, BLOSSCURVE, COSINECURVE, SINECURVE or VIENNESEBEND"
+                    )))
+                }
+            };
+            let e1 = if kind == "CONSTANTCANT" { e0 } else { e1 };
+            let end = start + length;
+            if length == 0.0 || end <= start {
+                continue;
+            }
+            out.push(Element {
+                start,
+                end,
+                law: CantLaw {
+                    start: e0,
+                    end: e1,
+                    shape,
+                },
+            });
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A whole IFC file around `data` (entities #1–#9 are the project and its units).
+    fn file(schema: &str, units: &str, data: &str) -> String {
+        format!(
+            "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ViewDefinition'),'2;1');\nFILE_NAME('t.ifc','',(''),(''),'','','');\nFILE_SCHEMA(('{schema}'));\nENDSEC;\nDATA;\n#1=IFCPROJECT('0',$,'P',$,$,$,$,$,#9);\n{units}\n{data}\nENDSEC;\nEND-ISO-10303-21;\n"
+        )
+    }
+
+    const SI: &str = "#7=IFCSIUNIT(*,.LENGTHUNIT.,$,.METRE.);\n#8=IFCSIUNIT(*,.PLANEANGLEUNIT.,$,.RADIAN.);\n#9=IFCUNITASSIGNMENT((#7,#8));";
+
+    /// An alignment with two horizontal segments (a line and a left arc) and the closing segment,
+    /// a profile and a cant layout; `seg` replaces the arc's design parameters.
+    fn alignment(seg: &str) -> String {
+        format!(
+            "#20=IFCALIGNMENT('1',$,'Main',$,$,$,$,$);\n\
+             #21=IFCALIGNMENTHORIZONTAL('2',$,$,$,$,$,$);\n\
+             #22=IFCRELNESTS('3',$,$,$,#20,(#21,#41,#61));\n\
+             #23=IFCRELNESTS('4',$,$,$,#21,(#30,#32,#34));\n\
+             #28=IFCCARTESIANPOINT((10.,20.));\n#29=IFCCARTESIANPOINT((60.,20.));\n\
+             #30=IFCALIGNMENTSEGMENT('5',$,$,$,$,$,$,#31);\n\
+             #31=IFCALIGNMENTHORIZONTALSEGMENT($,$,#28,0.,0.,0.,50.,$,.LINE.);\n\
+             #32=IFCALIGNMENTSEGMENT('6',$,$,$,$,$,$,#33);\n\
+             {seg}\n\
+             #34=IFCALIGNMENTSEGMENT('7',$,$,$,$,$,$,#35);\n\
+             #35=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.5,0.,0.,0.,$,.LINE.);\n\
+             #41=IFCALIGNMENTVERTICAL('8',$,$,$,$,$,$);\n\
+             #42=IFCRELNESTS('9',$,$,$,#41,(#43));\n\
+             #43=IFCALIGNMENTSEGMENT('10',$,$,$,$,$,$,#44);\n\
+             #44=IFCALIGNMENTVERTICALSEGMENT($,$,0.,150.,12.,0.01,0.02,$,.PARABOLICARC.);\n\
+             #61=IFCALIGNMENTCANT('11',$,$,$,$,$,$,1.5);\n\
+             #62=IFCRELNESTS('12',$,$,$,#61,(#63));\n\
+             #63=IFCALIGNMENTSEGMENT('13',$,$,$,$,$,$,#64);\n\
+             #64=IFCALIGNMENTCANTSEGMENT($,$,0.,150.,0.,$,0.,0.1,.BLOSSCURVE.);"
+        )
+    }
+
+    const ARC: &str =
+        "#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,500.,500.,100.,$,.CIRCULARARC.);";
+
+    fn read_str(text: &str) -> Result<ImportedFile, Error> {
+        read(Path::new("t.ifc"), text)
+    }
+
+    /// The message and line of an import error.
+    fn error(text: &str) -> (String, u64) {
+        match read_str(text) {
+            Err(Error::Input(e)) => (e.message, e.line),
+            other => panic!("expected an input error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn reads_layouts_stations_and_signs() {
+        let f = read_str(&file("IFC4X3_ADD2", SI, &alignment(ARC))).unwrap();
+        assert_eq!(f.schema, "IFC4X3_ADD2");
+        let a = &f.alignments[0];
+        assert_eq!(a.name.as_deref(), Some("Main"));
+        assert_eq!(a.source, Source::Entity { id: 20, line: 12 });
+        // The zero-length closing segment is left out; stations count from 0.
+        assert_eq!(a.horizontal.len(), 2);
+        assert_eq!(a.horizontal_types, ["LINE", "CIRCULARARC"]);
+        assert_eq!((a.horizontal[1].start, a.horizontal[1].end), (50.0, 150.0));
+        assert_eq!(a.horizontal[1].law.start_curvature(), 1.0 / 500.0);
+        assert_eq!(a.origin, [10.0, 20.0, 12.0]);
+        assert_eq!(a.starts[1].point, [60.0, 20.0]);
+        assert_eq!(a.starts[1].source, Source::Entity { id: 33, line: 21 });
+        assert_eq!(
+            a.vertical[0].law,
+            VerticalLaw::Parabola {
+                start: 0.01,
+                end: 0.02
+            }
+        );
+        // e = right − left; a missing EndCantLeft keeps the start value.
+        assert_eq!(
+            a.cant[0].law,
+            CantLaw {
+                start: 0.0,
+                end: 0.1,
+                shape: Shape::Bloss
+            }
+        );
+        assert_eq!((a.cant[0].start, a.cant[0].end), (0.0, 150.0));
+        assert_eq!(a.cant_base, Some(1.5));
+        // The whole track builds, and the arc ends 100 m on, turned 0.2 rad to the left.
+        let track = a
+            .track_input(Path::new("t.ifc"), "t", &Default::default())
+            .unwrap()
+            .track();
+        let p = track.position_at(150.0);
+        let (x, y) = (
+            60.0 + 500.0 * 0.2f64.sin(),
+            20.0 + 500.0 * (1.0 - 0.2f64.cos()),
+        );
+        assert!((p.x - x).hypot(p.y - y) < 1e-6, "{p:?}");
+    }
+
+    #[test]
+    fn converts_feet_and_degrees() {
+        let units = "#5=IFCSIUNIT(*,.LENGTHUNIT.,$,.METRE.);\n#6=IFCMEASUREWITHUNIT(IFCLENGTHMEASURE(0.3048),#5);\n\
+                     #7=IFCCONVERSIONBASEDUNIT(#4,.LENGTHUNIT.,'FOOT',#6);\n#4=IFCDIMENSIONALEXPONENTS(1,0,0,0,0,0,0);\n\
+                     #3=IFCSIUNIT(*,.PLANEANGLEUNIT.,$,.RADIAN.);\n#2=IFCMEASUREWITHUNIT(IFCPLANEANGLEMEASURE(0.017453292519943295),#3);\n\
+                     #8=IFCCONVERSIONBASEDUNIT(#4,.PLANEANGLEUNIT.,'DEGREE',#2);\n#9=IFCUNITASSIGNMENT((#7,#8));";
+        let data = alignment(
+            "#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,90.,-1000.,-1000.,100.,$,.CIRCULARARC.);",
+        );
+        let a = &read_str(&file("IFC4X3", units, &data)).unwrap().alignments[0];
+        let ft = 0.3048;
+        assert_eq!(a.origin[..2], [10.0 * ft, 20.0 * ft]);
+        assert!((a.origin[2] - 12.0 * ft).abs() < 1e-12);
+        assert!((a.starts[1].direction - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((a.horizontal[1].law.start_curvature() + 1.0 / (1000.0 * ft)).abs() < 1e-15);
+        assert!((a.horizontal[1].end - 150.0 * ft).abs() < 1e-12);
+        assert!((a.cant[0].law.end - 0.1 * ft).abs() < 1e-15);
+        assert!((a.cant_base.unwrap() - 1.5 * ft).abs() < 1e-15);
+    }
+
+    #[test]
+    fn millimetres_by_prefix() {
+        let units = "#7=IFCSIUNIT(*,.LENGTHUNIT.,.MILLI.,.METRE.);\n#8=IFCSIUNIT(*,.PLANEANGLEUNIT.,$,.RADIAN.);\n#9=IFCUNITASSIGNMENT((#7,#8));";
+        let a = &read_str(&file("IFC4X3_RC4", units, &alignment(ARC)))
+            .unwrap()
+            .alignments[0];
+        assert!((a.horizontal[1].end - 0.15).abs() < 1e-15);
+    }
+
+    #[test]
+    fn shapes_and_cubic_by_predefined_type() {
+        let seg = "#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,0.,300.,100.,1.8,.VIENNESEBEND.);";
+        let a = &read_str(&file("IFC4X3", SI, &alignment(seg)))
+            .unwrap()
+            .alignments[0];
+        assert_eq!(
+            a.horizontal[1].law,
+            HorizontalLaw::Shaped {
+                start: 0.0,
+                end: 1.0 / 300.0,
+                shape: Shape::Viennese,
+                h: 1.8
+            }
+        );
+        let seg = "#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,0.,-300.,100.,$,.CUBIC.);";
+        let a = &read_str(&file("IFC4X3", SI, &alignment(seg)))
+            .unwrap()
+            .alignments[0];
+        assert_eq!(
+            a.horizontal[1].law,
+            HorizontalLaw::Cubic { end: -1.0 / 300.0 }
+        );
+        let (m, line) = error(&file(
+            "IFC4X3",
+            SI,
+            &alignment("#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,1000.,300.,100.,$,.CUBIC.);"),
+        ));
+        assert!(m.starts_with("#33 IFCALIGNMENTHORIZONTALSEGMENT: CUBIC with StartRadiusOfCurvature 1000: expected 0"), "{m}");
+        assert_eq!(line, 21);
+    }
+
+    #[test]
+    fn each_error_names_the_entity_and_what_was_expected() {
+        let cases = [
+            (file("IFC4", SI, &alignment(ARC)), "FILE_SCHEMA `IFC4`: expected one of IFC4X3, IFC4X3_ADD2, IFC4X3_RC4"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace("#33=IFCALIGNMENTHORIZONTALSEGMENT", "#99=IFCALIGNMENTHORIZONTALSEGMENT")),
+                "#32 IFCALIGNMENTSEGMENT: DesignParameters #33: no such entity in the file: expected IFCALIGNMENTHORIZONTALSEGMENT"),
+            (
+                file("IFC4X3", SI, &alignment("#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,500.,500.,$,$,.CIRCULARARC.);")),
+                "#33 IFCALIGNMENTHORIZONTALSEGMENT: SegmentLength missing ($): expected a number"),
+            (
+                file("IFC4X3", SI, &alignment("#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,500.,500.,-5.,$,.CIRCULARARC.);")),
+                "#33 IFCALIGNMENTHORIZONTALSEGMENT: SegmentLength -5: expected a length ≥ 0"),
+            (
+                file("IFC4X3", SI, &alignment("#33=IFCALIGNMENTHORIZONTALSEGMENT($,$,#29,0.,500.,500.,100.,$,.SPIRAL.);")),
+                "#33 IFCALIGNMENTHORIZONTALSEGMENT: PredefinedType .SPIRAL.: expected LINE, CIRCULARARC"),
+            (
+                file("IFC4X3", &SI.replace(".METRE.", ".GRAM."), &alignment(ARC)),
+                "#7 IFCSIUNIT: Name .GRAM.: expected .METRE. for a LENGTHUNIT"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace(".PARABOLICARC.", ".ARC.")),
+                "#44 IFCALIGNMENTVERTICALSEGMENT: PredefinedType .ARC.: expected CONSTANTGRADIENT"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace(".BLOSSCURVE.", ".LINEAR.")),
+                "#64 IFCALIGNMENTCANTSEGMENT: PredefinedType .LINEAR.: expected CONSTANTCANT"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace("#28,0.,0.,0.", "#29,'north',0.,0.")),
+                "#31 IFCALIGNMENTHORIZONTALSEGMENT: StartDirection 'north': expected a number"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace("#31);", "#29);")),
+                "#30 IFCALIGNMENTSEGMENT: DesignParameters #29 is IFCCARTESIANPOINT: expected IFCALIGNMENTHORIZONTALSEGMENT"),
+            (
+                file("IFC4X3", SI, &alignment(ARC).replace(",1.5);", ",0.);")),
+                "#61 IFCALIGNMENTCANT: RailHeadDistance 0: expected a length > 0"),
+        ];
+        for (text, expected) in cases {
+            let (m, l) = error(&text);
+            assert!(m.starts_with(expected), "got `{m}`, expected `{expected}`");
+            // The line is that of the entity the message names first.
+            let tag = match m.split(' ').next() {
+                Some(id) if id.starts_with('#') => format!("{id}="),
+                _ => "FILE_SCHEMA".to_string(),
+            };
+            let line = text.lines().position(|l| l.starts_with(&tag)).unwrap() as u64 + 1;
+            assert_eq!(l, line, "{m}");
+        }
+        // Part 21 syntax errors keep step-io's line.
+        let (m, line) = error(&file(
+            "IFC4X3",
+            SI,
+            "#20=IFCALIGNMENT('1',$,'Main',$,$,$,$,$)\n#21=IFC",
+        ));
+        assert!(m.starts_with("not a readable IFC"), "{m}");
+        assert_eq!(line, 13);
+    }
+
+    #[test]
+    fn garbage_is_refused_without_panicking() {
+        let good = file("IFC4X3", SI, &alignment(ARC));
+        // Every prefix of a good file, and every single-byte change to a few characters.
+        for cut in 0..good.len() {
+            if good.is_char_boundary(cut) {
+                let _ = read_str(&good[..cut]);
+            }
+        }
+        for (i, _) in good.char_indices().step_by(7) {
+            for c in ["$", "#0", "(", "1.E999", "-", "'", "*", ".X."] {
+                let mut t = good.clone();
+                let end = i + good[i..].chars().next().map_or(0, char::len_utf8);
+                t.replace_range(i..end, c);
+                if let Ok(f) = read_str(&t) {
+                    for a in &f.alignments {
+                        let _ = a
+                            .track_input(Path::new("t.ifc"), "t", &Default::default())
+                            .map(|t| t.track());
+                    }
+                }
+            }
+        }
+        for text in [
+            "",
+            "ISO-10303-21;",
+            "\u{0}\u{1}garbage",
+            &"(".repeat(10_000),
+        ] {
+            assert!(read_str(text).is_err());
+        }
+    }
+}

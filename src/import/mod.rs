@@ -1,0 +1,702 @@
+//! Alignment files: IFC 4.3 (`.ifc`) and LandXML 1.2 (`.xml`) read into the
+//! track model (SPEC section 6).
+//!
+//! Each reader turns a file into an [`ImportedFile`]: its alignments, each
+//! as horizontal, vertical and cant element lists in SI units (m, rad) with
+//! stations along the horizontal projection, the start point and direction
+//! of the first horizontal segment, and the start each segment states, from
+//! which the closure of the file is computed against the integrated curve.
+
+pub mod ifc;
+pub mod landxml;
+
+use crate::error::{Error, InputError};
+use crate::geometry::alignment::{
+    Alignment, CantLaw, Element, HorizontalLaw, Stationing, VerticalLaw,
+};
+use crate::geometry::laws::Vertical;
+use crate::geometry::shape::Shape;
+use crate::input::{validate, BankInterpolation, Settings, SettingsOverride, TrackInput};
+use std::fmt;
+use std::path::Path;
+
+/// Where in its file an item is: an IFC entity (`#123`, on its line) or an
+/// XML element (its line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// An IFC entity instance: its id and the 1-based line it starts on.
+    Entity {
+        /// The `#N` id.
+        id: u64,
+        /// The line of the file it starts on.
+        line: u64,
+    },
+    /// An XML element: the 1-based line and column of its start tag.
+    Element {
+        /// Line.
+        line: u64,
+        /// Column.
+        column: u64,
+    },
+}
+
+impl Source {
+    /// The line the item starts on.
+    pub fn line(&self) -> u64 {
+        match *self {
+            Source::Entity { line, .. } | Source::Element { line, .. } => line,
+        }
+    }
+}
+
+impl fmt::Display for Source {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Source::Entity { id, .. } => write!(f, "#{id}"),
+            Source::Element { line, .. } => write!(f, "line {line}"),
+        }
+    }
+}
+
+/// A horizontal segment's start as its file states it, for the closure check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatedStart {
+    /// Station (horizontal distance along) of the segment's start [m].
+    pub station: f64,
+    /// Stated start point (x east, y north) [m].
+    pub point: [f64; 2],
+    /// Stated start direction ψ [rad], counter-clockwise from +x (east).
+    pub direction: f64,
+    /// The segment in the file.
+    pub source: Source,
+}
+
+/// One alignment of a file, in SI units (m, rad). Stations are distances
+/// along the horizontal projection (u), from the file's own start station.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedAlignment {
+    /// The alignment's name in the file, where it has one.
+    pub name: Option<String>,
+    /// The alignment in the file.
+    pub source: Source,
+    /// Horizontal elements, contiguous, positive lengths, in file order
+    /// (zero-length closing segments left out).
+    pub horizontal: Vec<Element<HorizontalLaw>>,
+    /// What each horizontal element is in the file (`LINE`, `CLOTHOID`,
+    /// `Spiral clothoid`, …), for `inspect`; same length as `horizontal`.
+    pub horizontal_types: Vec<String>,
+    /// Vertical elements; empty where the file has no profile (a flat
+    /// track at `origin[2]`); may cover less than the horizontal stations.
+    pub vertical: Vec<Element<VerticalLaw>>,
+    /// Cant elements, e = right − left rail height [m] (> 0 raises the
+    /// right rail, for a left curve); empty where the file has none; may
+    /// cover less than the horizontal stations.
+    pub cant: Vec<Element<CantLaw>>,
+    /// Position of the first horizontal station: x (east), y (north) from
+    /// the first segment's start point, z the profile's height there (0
+    /// without a profile) [m].
+    pub origin: [f64; 3],
+    /// Heading ψ0 at the first station [rad], counter-clockwise from +x.
+    pub heading: f64,
+    /// Cant base B [m] (IFC RailHeadDistance, LandXML gauge), where given.
+    pub cant_base: Option<f64>,
+    /// The start each horizontal element states, one per element, in order.
+    pub starts: Vec<StatedStart>,
+}
+
+/// What a reader found in a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedFile {
+    /// The schema or version the file declares (`IFC4X3_ADD2`, `LandXML 1.2`).
+    pub schema: String,
+    /// Its alignments, in file order.
+    pub alignments: Vec<ImportedAlignment>,
+}
+
+/// How far a vertical or cant layout may run past the horizontal one and be
+/// taken as ending with it [m]: files close their layouts at slightly
+/// different stations.
+const OVERHANG: f64 = 1e-3;
+
+impl ImportedAlignment {
+    /// The first and last horizontal stations.
+    pub fn stations(&self) -> (f64, f64) {
+        match (self.horizontal.first(), self.horizontal.last()) {
+            (Some(a), Some(b)) => (a.start, b.end),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// The track input of this alignment, read from `path` and called
+    /// `name`: stations along the horizontal projection and the cant
+    /// following its shapes (SPEC section 6), `overrides` applied; a missing
+    /// profile is flat and missing cant is zero, a profile or cant layout
+    /// shorter than the horizontal one is continued at its end values, and
+    /// one that runs past it is cut at its ends where its law allows that
+    /// exactly. The closure of every segment start is computed with it.
+    pub fn track_input(
+        &self,
+        path: &Path,
+        name: &str,
+        overrides: &SettingsOverride,
+    ) -> Result<TrackInput, Error> {
+        let at = |message: String| -> Error {
+            InputError::new(
+                path,
+                self.source.line(),
+                0,
+                format!("alignment {}: {message}", self.label()),
+            )
+            .into()
+        };
+        if self.horizontal.is_empty() {
+            return Err(at(
+                "no horizontal segment of positive length: expected at least one".into(),
+            ));
+        }
+        let mut settings = Settings {
+            origin: self.origin,
+            heading: self.heading,
+            stationing: Stationing::Horizontal,
+            bank_interpolation: BankInterpolation::Cant,
+            ..Settings::default()
+        };
+        if let Some(b) = self.cant_base {
+            settings.cant_base = b;
+        }
+        let settings = overrides.apply(settings);
+        validate::check_settings(&settings).map_err(|(_, m)| at(m))?;
+        let (first, last) = self.stations();
+        let stationing = settings.stationing;
+        let vertical = cover(
+            &self.vertical,
+            first,
+            last,
+            |e| law_theta(e, stationing),
+            |e, a, b| Some(restrict_vertical(e, a, b, stationing)),
+            "vertical",
+        )
+        .map_err(at)?;
+        let cant = cover(
+            &self.cant,
+            first,
+            last,
+            |e| (e.law.start, e.law.end),
+            restrict_cant,
+            "cant",
+        )
+        .map_err(at)?;
+        let vertical = vertical
+            .into_iter()
+            .map(|piece| match piece {
+                Piece::Element(e) => e,
+                Piece::Fill { start, end, value } => Element {
+                    start,
+                    end,
+                    law: VerticalLaw::Arc {
+                        start: value,
+                        end: value,
+                    },
+                },
+            })
+            .collect();
+        let cant = cant
+            .into_iter()
+            .map(|piece| match piece {
+                Piece::Element(e) => e,
+                Piece::Fill { start, end, value } => Element {
+                    start,
+                    end,
+                    law: CantLaw {
+                        start: value,
+                        end: value,
+                        shape: Shape::Linear,
+                    },
+                },
+            })
+            .collect();
+        let alignment = Alignment::new(
+            self.horizontal.clone(),
+            vertical,
+            cant,
+            settings.track_settings(),
+        )
+        .map_err(|e| at(e.to_string()))?;
+        let mut input = TrackInput {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            points_path: path.to_path_buf(),
+            rows: Vec::new(),
+            settings,
+            alignment,
+            closures: Vec::new(),
+        };
+        input.closures = self
+            .closure(&input.track())
+            .iter()
+            .map(|c| (c.station, [c.distance, c.direction]))
+            .collect();
+        Ok(input)
+    }
+
+    /// How messages name the alignment: `` `Name` (#12) `` or `#12`.
+    pub fn label(&self) -> String {
+        match &self.name {
+            Some(n) => format!("`{n}` ({})", self.source),
+            None => self.source.to_string(),
+        }
+    }
+}
+
+/// A vertical element cut to `[a, b]`: every vertical law is linear in
+/// something (θ or sin θ, tan θ, C_V), so its values at the cut ends give
+/// the same curve on the shorter element, exactly.
+fn restrict_vertical(
+    e: &Element<VerticalLaw>,
+    a: f64,
+    b: f64,
+    stationing: Stationing,
+) -> Element<VerticalLaw> {
+    let v = Vertical::new(e, stationing);
+    let (sa, sb) = (v.at(a), v.at(b));
+    let law = match e.law {
+        VerticalLaw::Arc { .. } => VerticalLaw::Arc {
+            start: sa.theta,
+            end: sb.theta,
+        },
+        VerticalLaw::Parabola { .. } => VerticalLaw::Parabola {
+            start: sa.theta.tan(),
+            end: sb.theta.tan(),
+        },
+        VerticalLaw::Clothoid { .. } => VerticalLaw::Clothoid {
+            start: sa.theta,
+            c_v_start: sa.c_v,
+            c_v_end: sb.c_v,
+        },
+    };
+    Element {
+        start: a,
+        end: b,
+        law,
+    }
+}
+
+/// A cant element cut to `[a, b]`, where that keeps its curve exactly: a
+/// linear ramp or a constant cant (a shaped ramp cut short is another shape).
+fn restrict_cant(e: &Element<CantLaw>, a: f64, b: f64) -> Option<Element<CantLaw>> {
+    let law = e.law;
+    if law.start != law.end && law.shape != Shape::Linear {
+        return None;
+    }
+    let at = |x: f64| law.start + (law.end - law.start) * (x - e.start) / e.length();
+    Some(Element {
+        start: a,
+        end: b,
+        law: CantLaw {
+            start: at(a),
+            end: at(b),
+            shape: law.shape,
+        },
+    })
+}
+
+/// θ at the start and end of a vertical element.
+fn law_theta(e: &Element<VerticalLaw>, stationing: Stationing) -> (f64, f64) {
+    let v = Vertical::new(e, stationing);
+    (v.at(e.start).theta, v.at(e.end).theta)
+}
+
+/// An element of a layout, or a stretch filled with a constant value.
+enum Piece<L> {
+    Element(Element<L>),
+    Fill { start: f64, end: f64, value: f64 },
+}
+
+/// `list` made to cover `first..last` exactly: stretches before, between and
+/// after its elements filled with the neighbouring end value (`ends` gives an
+/// element's start and end values); an element running past `last` (or
+/// starting before `first`) by more than [`OVERHANG`] is cut there by
+/// `restrict` where its law allows it exactly, else an error; elements wholly
+/// outside are left out.
+fn cover<L: Copy>(
+    list: &[Element<L>],
+    first: f64,
+    last: f64,
+    ends: impl Fn(&Element<L>) -> (f64, f64),
+    restrict: impl Fn(&Element<L>, f64, f64) -> Option<Element<L>>,
+    layout: &str,
+) -> Result<Vec<Piece<L>>, String> {
+    let tol = OVERHANG.max(1e-12 * last.abs().max(first.abs()));
+    let mut out = Vec::new();
+    let mut at = first;
+    let mut value = list.first().map_or(0.0, |e| ends(e).0);
+    for e in list {
+        if e.end <= first + tol || e.start >= last - tol {
+            // Wholly outside the horizontal stations: nothing of it is on the track.
+            continue;
+        }
+        let e = &if e.start < first - tol || e.end > last + tol {
+            restrict(e, e.start.max(first), e.end.min(last)).ok_or_else(|| {
+                format!(
+                    "a {layout} element runs from {} m to {} m, past the horizontal stations ({first} m to {last} m), \
+                     and its shape cannot be cut there exactly: expected the same stations",
+                    e.start, e.end
+                )
+            })?
+        } else {
+            *e
+        };
+        if e.start < at - tol {
+            return Err(format!(
+                "a {layout} element starts at {} m, before the one before it ends ({at} m): expected elements one after another",
+                e.start
+            ));
+        }
+        if e.start > at + tol {
+            out.push(Piece::Fill {
+                start: at,
+                end: e.start,
+                value,
+            });
+            at = e.start;
+        }
+        let mut e = *e;
+        // Within the tolerance, the element starts where the one before ends and stops at the last station.
+        e.start = at;
+        e.end = e.end.min(last);
+        if e.end - e.start <= tol.min(1e-9) {
+            continue;
+        }
+        value = ends(&e).1;
+        at = e.end;
+        out.push(Piece::Element(e));
+    }
+    if at < last - 1e-12 * last.abs().max(1.0) {
+        out.push(Piece::Fill {
+            start: at,
+            end: last,
+            value,
+        });
+    }
+    Ok(out)
+}
+
+/// The alignment file formats trackprep reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// IFC 4.3, a STEP (ISO 10303-21) file.
+    Ifc,
+    /// LandXML 1.0–1.2.
+    LandXml,
+}
+
+impl FileKind {
+    /// The kind of `path` by its extension (`.ifc`; `.xml`, `.landxml`), if it is an alignment file.
+    pub fn of(path: &Path) -> Option<FileKind> {
+        let ext = path.extension()?.to_string_lossy().to_ascii_lowercase();
+        match ext.as_str() {
+            "ifc" => Some(FileKind::Ifc),
+            "xml" | "landxml" => Some(FileKind::LandXml),
+            _ => None,
+        }
+    }
+}
+
+/// Reads the alignment file `path` of `kind`.
+pub fn read_file(path: &Path, kind: FileKind) -> Result<ImportedFile, Error> {
+    let text = crate::input::read_text(path)?;
+    let file = match kind {
+        FileKind::Ifc => ifc::read(path, &text)?,
+        FileKind::LandXml => landxml::read(path, &text)?,
+    };
+    if file.alignments.is_empty() {
+        return Err(InputError::new(
+            path,
+            0,
+            0,
+            "no alignment in the file: expected at least one",
+        )
+        .into());
+    }
+    Ok(file)
+}
+
+/// The output names of a file's alignments: `stem` for a single one, else
+/// `stem.<name>` with the name made safe for file names, or `stem.<k>` (k
+/// from 1, in file order) where a name is missing, unusable or repeated.
+pub fn output_names(stem: &str, alignments: &[ImportedAlignment]) -> Vec<String> {
+    if alignments.len() == 1 {
+        return vec![stem.to_string()];
+    }
+    let safe: Vec<Option<String>> = alignments
+        .iter()
+        .map(|a| a.name.as_deref().map(safe_name).filter(|n| !n.is_empty()))
+        .collect();
+    let mut names: Vec<String> = safe
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let unique = name
+                .as_ref()
+                .filter(|n| safe.iter().filter(|m| m.as_ref() == Some(n)).count() == 1);
+            match unique {
+                Some(n) => format!("{stem}.{n}"),
+                None => format!("{stem}.{}", k + 1),
+            }
+        })
+        .collect();
+    // A name such as "2" can meet the index of another alignment: both take their index.
+    for k in 0..names.len() {
+        if names.iter().filter(|n| **n == names[k]).count() > 1 {
+            for (j, n) in names.clone().iter().enumerate() {
+                if *n == names[k] {
+                    names[j] = format!("{stem}.{}", j + 1);
+                }
+            }
+        }
+    }
+    names
+}
+
+/// `name` with every character but letters, digits, `-` and `_` replaced by
+/// `_`, runs of `_` merged and none at the ends (no dots: they would read as
+/// the file's extension, or as `..`).
+pub fn safe_name(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        let c = if c.is_alphanumeric() || c == '-' || c == '_' {
+            c
+        } else {
+            '_'
+        };
+        if !(c == '_' && out.ends_with('_')) {
+            out.push(c);
+        }
+    }
+    out.trim_matches('_').chars().take(100).collect()
+}
+
+/// The misfit between a segment's stated start and the end of the curve integrated up to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Closure {
+    /// 1-based index of the horizontal segment.
+    pub segment: usize,
+    /// Its start station [m].
+    pub station: f64,
+    /// The segment in the file.
+    pub source: Source,
+    /// Distance from the integrated position to the stated start point [m] (in plan).
+    pub distance: f64,
+    /// Stated minus integrated direction [rad], in (−π, π].
+    pub direction: f64,
+}
+
+impl ImportedAlignment {
+    /// The closure of every horizontal segment after the first, against `track` (built from this alignment).
+    pub fn closure(&self, track: &crate::geometry::Track) -> Vec<Closure> {
+        self.starts
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, stated)| {
+                let r = track.position_at(stated.station);
+                let psi = track.state_at(stated.station).psi;
+                let d = stated.direction - psi;
+                let direction = d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
+                Closure {
+                    segment: k + 1,
+                    station: stated.station,
+                    source: stated.source,
+                    distance: (stated.point[0] - r[0]).hypot(stated.point[1] - r[1]),
+                    direction,
+                }
+            })
+            .collect()
+    }
+}
+
+/// The closure of one alignment as a table for the terminal, and a warning
+/// for each segment whose misfit exceeds `distance` [m] or `angle` [rad].
+pub fn closure_report(
+    label: &str,
+    closures: &[Closure],
+    distance: f64,
+    angle: f64,
+) -> (String, Vec<String>) {
+    use crate::report::aligned;
+    let human = |x: Option<f64>| crate::report::human(x).trim_start_matches('+').to_string();
+    let mut rows: Vec<[String; 5]> = vec![[
+        "segment".into(),
+        "station [m]".into(),
+        "entity".into(),
+        "position misfit [m]".into(),
+        "direction misfit [rad]".into(),
+    ]];
+    let mut warnings = Vec::new();
+    for c in closures {
+        rows.push([
+            c.segment.to_string(),
+            crate::number::format_f64(c.station),
+            c.source.to_string(),
+            human(Some(c.distance)),
+            human(Some(c.direction)),
+        ]);
+        if c.distance > distance || c.direction.abs() > angle {
+            warnings.push(format!(
+                "{label}: segment {} ({}, station {} m) starts {} m and {} rad from where the segment before it ends \
+                 (tolerance {distance} m, {angle} rad: --closure-tolerance, --closure-angle)",
+                c.segment,
+                c.source,
+                crate::number::format_f64(c.station),
+                human(Some(c.distance)),
+                human(Some(c.direction)),
+            ));
+        }
+    }
+    if closures.is_empty() {
+        return (
+            format!("closure of {label}: one horizontal segment, no joint to check\n"),
+            warnings,
+        );
+    }
+    let worst_d = closures.iter().map(|c| c.distance).fold(0.0, f64::max);
+    let worst_a = closures
+        .iter()
+        .map(|c| c.direction.abs())
+        .fold(0.0, f64::max);
+    let mut text = format!(
+        "closure of {label}: {} segment starts, largest misfit {} m, {} rad\n",
+        closures.len(),
+        human(Some(worst_d)),
+        human(Some(worst_a))
+    );
+    if closures.len() <= 20 {
+        text.push_str(&aligned(&rows));
+    }
+    (text, warnings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn alignment(name: Option<&str>) -> ImportedAlignment {
+        ImportedAlignment {
+            name: name.map(String::from),
+            source: Source::Element { line: 1, column: 1 },
+            horizontal: Vec::new(),
+            horizontal_types: Vec::new(),
+            vertical: Vec::new(),
+            cant: Vec::new(),
+            origin: [0.0; 3],
+            heading: 0.0,
+            cant_base: None,
+            starts: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn output_names_are_safe_and_unique() {
+        let a = alignment;
+        assert_eq!(output_names("line", &[a(Some("Main"))]), ["line"]);
+        let names = output_names(
+            "line",
+            &[
+                a(Some("Track 1/up")),
+                a(None),
+                a(Some("x")),
+                a(Some("x")),
+                a(Some("../..")),
+                a(Some("Gleis Ä")),
+            ],
+        );
+        assert_eq!(
+            names,
+            [
+                "line.Track_1_up",
+                "line.2",
+                "line.3",
+                "line.4",
+                "line.5",
+                "line.Gleis_Ä"
+            ]
+        );
+        let clash = output_names("line", &[a(Some("2")), a(None)]);
+        assert_eq!(clash, ["line.1", "line.2"]);
+    }
+
+    fn cant(start: f64, end: f64, e0: f64, e1: f64) -> Element<CantLaw> {
+        Element {
+            start,
+            end,
+            law: CantLaw {
+                start: e0,
+                end: e1,
+                shape: Shape::Linear,
+            },
+        }
+    }
+
+    fn ends(e: &Element<CantLaw>) -> (f64, f64) {
+        (e.law.start, e.law.end)
+    }
+
+    #[test]
+    fn gaps_are_filled_with_the_neighbouring_values_and_elements_keep_their_stations() {
+        let list = [cant(10.0, 20.0, 0.0, 0.1), cant(30.0, 40.0, 0.1, 0.0)];
+        let pieces = cover(&list, 0.0, 50.0, ends, restrict_cant, "cant").unwrap();
+        let got: Vec<(f64, f64, Option<f64>)> = pieces
+            .iter()
+            .map(|p| match p {
+                Piece::Element(e) => (e.start, e.end, None),
+                Piece::Fill { start, end, value } => (*start, *end, Some(*value)),
+            })
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (0.0, 10.0, Some(0.0)),
+                (10.0, 20.0, None),
+                (20.0, 30.0, Some(0.1)),
+                (30.0, 40.0, None),
+                (40.0, 50.0, Some(0.0)),
+            ]
+        );
+    }
+
+    #[test]
+    fn an_overhang_is_cut_exactly_where_the_law_allows_it() {
+        // A linear ramp past the last station is cut there, on the same line.
+        let long = [cant(0.0, 60.0, 0.0, 0.12)];
+        let pieces = cover(&long, 0.0, 50.0, ends, restrict_cant, "cant").unwrap();
+        match &pieces[..] {
+            [Piece::Element(e)] => {
+                assert_eq!((e.start, e.end), (0.0, 50.0));
+                assert!((e.law.end - 0.1).abs() < 1e-15, "{}", e.law.end);
+            }
+            _ => panic!("one element expected"),
+        }
+        // A shaped ramp cut short would be another shape: refused.
+        let mut bloss = long;
+        bloss[0].law.shape = Shape::Bloss;
+        let e = cover(&bloss, 0.0, 50.0, ends, restrict_cant, "cant");
+        assert!(e.is_err_and(|m| m.contains("cannot be cut there exactly")));
+        // A vertical arc cut at both ends keeps its curve: θ at the cut ends.
+        let arc = Element {
+            start: -10.0,
+            end: 110.0,
+            law: VerticalLaw::Arc {
+                start: -0.012,
+                end: 0.012,
+            },
+        };
+        let cut = restrict_vertical(&arc, 0.0, 100.0, Stationing::Horizontal);
+        let (whole, part) = (
+            Vertical::new(&arc, Stationing::Horizontal),
+            Vertical::new(&cut, Stationing::Horizontal),
+        );
+        for u in [0.0, 37.5, 100.0] {
+            assert!((whole.at(u).theta - part.at(u).theta).abs() < 1e-15);
+        }
+    }
+}

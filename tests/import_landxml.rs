@@ -1,0 +1,139 @@
+//! LandXML import against public files (tests/data/landxml/README.md): the
+//! integrated track must reach the points and directions each file states at
+//! every element's start and at the last element's end (the closure).
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use trackprep::error::Error;
+use trackprep::import::{landxml, ImportedAlignment};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/landxml")
+        .join(name)
+}
+
+fn read(name: &str) -> Result<trackprep::import::ImportedFile, Error> {
+    let path = data(name);
+    let text = std::fs::read_to_string(&path).unwrap();
+    landxml::read(&path, &text)
+}
+
+/// The last `<End>` point of the CoordGeom, "N E" → (x east, y north), read
+/// here independently of the reader.
+fn last_end(name: &str) -> [f64; 2] {
+    let text = std::fs::read_to_string(data(name)).unwrap();
+    let geom_end = text.find("</CoordGeom>").unwrap();
+    let at = text[..geom_end].rfind("<End>").unwrap() + "<End>".len();
+    let stop = at + text[at..].find("</End>").unwrap();
+    let v: Vec<f64> = text[at..stop]
+        .split_whitespace()
+        .map(|t| t.parse().unwrap())
+        .collect();
+    [v[1], v[0]]
+}
+
+/// The largest position misfit [m] and direction misfit [rad] between the
+/// integrated track and each stated start, plus the stated end point.
+fn closure(a: &ImportedAlignment, path: &Path, end: [f64; 2]) -> (f64, f64) {
+    let track = a
+        .track_input(path, "t", &Default::default())
+        .unwrap()
+        .track();
+    let (mut dp, mut dd) = (0.0f64, 0.0f64);
+    for s in &a.starts {
+        let p = track.position_at(s.station);
+        dp = dp.max((p[0] - s.point[0]).hypot(p[1] - s.point[1]));
+        let psi = track.state_at(s.station).psi;
+        dd = dd.max(((psi - s.direction + PI).rem_euclid(2.0 * PI) - PI).abs());
+    }
+    let (_, last) = a.stations();
+    let p = track.position_at(last);
+    dp = dp.max((p[0] - end[0]).hypot(p[1] - end[1]));
+    (dp, dd)
+}
+
+/// The largest misfit [m] between each element integrated alone from its
+/// stated start and the start stated for the next one: the laws alone, free
+/// of the rounding that accumulates along the whole alignment.
+fn element_closure(a: &ImportedAlignment, path: &Path) -> f64 {
+    let mut worst = 0.0f64;
+    for k in 0..a.starts.len().saturating_sub(1) {
+        let s = a.starts[k];
+        let one = ImportedAlignment {
+            horizontal: vec![a.horizontal[k]],
+            horizontal_types: vec![a.horizontal_types[k].clone()],
+            starts: vec![s],
+            vertical: Vec::new(),
+            cant: Vec::new(),
+            origin: [s.point[0], s.point[1], 0.0],
+            heading: s.direction,
+            ..a.clone()
+        };
+        let track = one
+            .track_input(path, "t", &Default::default())
+            .unwrap()
+            .track();
+        let p = track.position_at(a.horizontal[k].end);
+        let next = a.starts[k + 1].point;
+        worst = worst.max((p[0] - next[0]).hypot(p[1] - next[1]));
+    }
+    worst
+}
+
+#[test]
+fn geoviite_clothoids_and_arcs_close_to_the_stated_points() {
+    let name = "geoviite_clothoids_excerpt.xml";
+    let file = read(name).unwrap();
+    assert_eq!(file.schema, "LandXML 1.2");
+    assert_eq!(file.alignments.len(), 1);
+    let a = &file.alignments[0];
+    assert_eq!(a.name.as_deref(), Some("1"));
+    assert_eq!(a.horizontal.len(), 21);
+    assert_eq!(a.cant_base, Some(1.524));
+    // KA: rot="cw" radius 802 m is a right curve.
+    assert!((a.horizontal[2].law.start_curvature() + 1.0 / 802.0).abs() < 1e-15);
+    // The cant of that right curve (0.150 m in InfraModel's metres) is negative.
+    let top = a
+        .cant
+        .iter()
+        .find(|e| (e.start - 952.019).abs() < 1e-9)
+        .unwrap();
+    assert!((top.law.start + 0.150).abs() < 1e-12, "{:?}", top.law);
+    // Grads: azimuth 238.048438 gon is ψ = π/2 − 238.048438·π/200.
+    let psi0 = std::f64::consts::FRAC_PI_2 - 238.048438 * PI / 200.0;
+    assert!(((a.heading - psi0 + PI).rem_euclid(2.0 * PI) - PI).abs() < 1e-12);
+    let (dp, dd) = closure(a, &data(name), last_end(name));
+    let de = element_closure(a, &data(name));
+    eprintln!("{name}: closure {dp:.6} m, {dd:.3e} rad; per element {de:.6} m");
+    // The file rounds points to 1 mm (0.5 mm at best); its stations run over
+    // 4.9 km, so a misfit under a few mm shows the laws are right.
+    assert!(dp < 5e-3, "position closure {dp} m");
+    assert!(dd < 5e-6, "direction closure {dd} rad");
+    // Element by element the misfit is the file's own 1 mm rounding of
+    // lengths (Line S: length 772.019 m, Start→End 772.0195 m) and points.
+    assert!(de < 1e-3, "per-element closure {de} m");
+}
+
+#[test]
+fn a_biquadratic_parabola_is_refused_at_its_element() {
+    let name = "geoviite_biquadratic_parabola_excerpt.xml";
+    let Err(Error::Input(e)) = read(name) else {
+        panic!("expected an input error");
+    };
+    assert_eq!(e.line, 30, "{e}");
+    assert!(e.message.contains("biquadraticParabola"), "{e}");
+}
+
+#[test]
+fn geoviite_simple_file_with_an_inconsistent_profile_is_refused() {
+    // The anonymised file keeps the CircCurve radius and length of curves
+    // whose neighbouring PVIs were removed: they no longer fit the grades.
+    let name = "geoviite_testfile_simple.xml";
+    let Err(Error::Input(e)) = read(name) else {
+        panic!("expected an input error");
+    };
+    assert!(e.message.contains("CircCurve"), "{e}");
+    assert!(e.message.contains("444.07"), "{e}");
+    assert_eq!((e.line, e.column), (75, 11), "{e}");
+}
