@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use trackprep::geometry::Track;
 use trackprep::import::{ifc, ImportedFile};
 
+mod util;
+
 /// The test set: the full one where given, else the excerpt.
 fn testset() -> (PathBuf, bool) {
     match std::env::var_os("TRACKPREP_BSI_ALIGNMENT_TESTSET") {
@@ -21,24 +23,6 @@ fn testset() -> (PathBuf, bool) {
             false,
         ),
     }
-}
-
-/// Every file under `dir` ending in `ext`, recursively, sorted.
-fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return out;
-    };
-    for e in entries {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(files(&p, ext));
-        } else if p.extension().is_some_and(|x| x == ext) {
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
 }
 
 fn import(path: &Path) -> ImportedFile {
@@ -123,7 +107,7 @@ fn plan_and_cant_follow_the_domain_expert_values() {
     let mut plan: BTreeMap<&str, Worst> = BTreeMap::new();
     let mut cant = Worst::default();
     let mut swapped_seen = 0;
-    for ifc_path in files(&originals, "ifc") {
+    for ifc_path in util::files_under(&originals, "ifc") {
         let rel = ifc_path.strip_prefix(&originals).unwrap();
         let parts: Vec<String> = rel
             .iter()
@@ -141,13 +125,14 @@ fn plan_and_cant_follow_the_domain_expert_values() {
             // The published Cubic values are copies of the clothoid's: see the_cubic_is_the_cubic_parabola.
             continue;
         }
-        let expected: Vec<(PathBuf, &str)> = files(&set.join("DomainExpert").join(folder), "txt")
-            .into_iter()
-            .filter_map(|p| {
-                let (s, kind) = case_stem(&p);
-                (s == stem).then_some((p, kind))
-            })
-            .collect();
+        let expected: Vec<(PathBuf, &str)> =
+            util::files_under(&set.join("DomainExpert").join(folder), "txt")
+                .into_iter()
+                .filter_map(|p| {
+                    let (s, kind) = case_stem(&p);
+                    (s == stem).then_some((p, kind))
+                })
+                .collect();
         if expected.is_empty() {
             continue;
         }
@@ -234,7 +219,7 @@ fn profiles_follow_the_toolbox_heights() {
     // formulas instead (circle in (u, z), parabola in u): it agrees to 1e-12.
     let (set, _) = testset();
     let mut checked = BTreeMap::new();
-    for ifc_path in files(&set.join("IFC-OriginalFiles/VerticalAlignment"), "ifc") {
+    for ifc_path in util::files_under(&set.join("IFC-OriginalFiles/VerticalAlignment"), "ifc") {
         let stem = ifc_path.file_stem().unwrap().to_string_lossy().into_owned();
         let ty = stem.split('_').next().unwrap().to_string();
         let expected = set

@@ -25,24 +25,6 @@ fn testset() -> (PathBuf, bool) {
     }
 }
 
-/// Every `.txt` file under `dir`, recursively.
-fn files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return out;
-    };
-    for e in entries {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(files(&p));
-        } else if p.extension().is_some_and(|x| x == "txt") {
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
-}
-
 /// A radius token of the test set's file names as a curvature: `inf` is straight.
 fn curvature(token: &str) -> f64 {
     match token {
@@ -155,7 +137,7 @@ fn every_shape_follows_the_test_set_to_a_micrometre() {
     let mut checked = 0;
     let mut worst: (f64, String) = (0.0, String::new());
     let mut worst_cant: (f64, String) = (0.0, String::new());
-    for path in files(&dir) {
+    for path in util::files_under(&dir, "txt") {
         let Some((c, kind)) = case(&path) else {
             continue;
         };

@@ -535,18 +535,7 @@ impl<'a> File<'a> {
             Some(Attribute::String(s)) => Some(s.clone()),
             _ => None,
         };
-        let mut out = ImportedAlignment {
-            name,
-            source: ent.source(),
-            horizontal: Vec::new(),
-            horizontal_types: Vec::new(),
-            vertical: Vec::new(),
-            cant: Vec::new(),
-            origin: [0.0; 3],
-            heading: 0.0,
-            cant_base: None,
-            starts: Vec::new(),
-        };
+        let mut out = ImportedAlignment::new(name, ent.source());
         let (mut horizontal, mut vertical, mut cant) = (None, None, None);
         for child in self.nested(&ent)? {
             let slot = match child.name {

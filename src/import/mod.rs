@@ -119,6 +119,23 @@ pub struct ImportedFile {
 const OVERHANG: f64 = 1e-3;
 
 impl ImportedAlignment {
+    /// An alignment called `name`, at `source`, with no element yet, at
+    /// the origin, heading east: what a reader fills in.
+    pub fn new(name: Option<String>, source: Source) -> Self {
+        ImportedAlignment {
+            name,
+            source,
+            horizontal: Vec::new(),
+            horizontal_types: Vec::new(),
+            vertical: Vec::new(),
+            cant: Vec::new(),
+            origin: [0.0; 3],
+            heading: 0.0,
+            cant_base: None,
+            starts: Vec::new(),
+        }
+    }
+
     /// The first and last horizontal stations.
     pub fn stations(&self) -> (f64, f64) {
         match (self.horizontal.first(), self.horizontal.last()) {
@@ -581,18 +598,10 @@ mod tests {
     use super::*;
 
     fn alignment(name: Option<&str>) -> ImportedAlignment {
-        ImportedAlignment {
-            name: name.map(String::from),
-            source: Source::Element { line: 1, column: 1 },
-            horizontal: Vec::new(),
-            horizontal_types: Vec::new(),
-            vertical: Vec::new(),
-            cant: Vec::new(),
-            origin: [0.0; 3],
-            heading: 0.0,
-            cant_base: None,
-            starts: Vec::new(),
-        }
+        ImportedAlignment::new(
+            name.map(String::from),
+            Source::Element { line: 1, column: 1 },
+        )
     }
 
     #[test]

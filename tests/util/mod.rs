@@ -113,3 +113,22 @@ pub fn python() -> PathBuf {
     }
     python
 }
+
+/// Every file under `dir` whose extension is `ext`, recursively, sorted
+/// (none where `dir` does not exist).
+pub fn files_under(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return out;
+    };
+    for e in entries {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(files_under(&p, ext));
+        } else if p.extension().is_some_and(|x| x == ext) {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
