@@ -115,6 +115,29 @@ fn commands_that_take_one_track_ask_which_alignment() {
         .code(2)
         .stderr(predicate::str::contains("has 2 alignments"))
         .stderr(predicate::str::contains("--alignment NAME"));
+    // Named, one alignment is compared (unchanged with itself) or drawn.
+    trackprep()
+        .args(["diff", "--alignment", "Main line"])
+        .arg(fixture("two_alignments.xml"))
+        .arg(fixture("two_alignments.xml"))
+        .assert()
+        .success();
+    trackprep()
+        .args([
+            "plot",
+            "-q",
+            "--alignment",
+            "Siding",
+            "--only",
+            "plan",
+            "--format",
+            "svg",
+            "--out",
+        ])
+        .arg(tempfile::tempdir().unwrap().path())
+        .arg(fixture("two_alignments.xml"))
+        .assert()
+        .success();
 }
 
 #[test]

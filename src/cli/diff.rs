@@ -1,7 +1,7 @@
 //! `trackprep diff`: two discontinuity reports (or track inputs) compared joint by joint; a CI gate.
 
 use crate::diff::gate::parse_quantity_value;
-use crate::diff::read::read_report;
+use crate::diff::read::read_report_of;
 use crate::diff::render::{render_to, Format};
 use crate::diff::{diff, FailOn, Options, Tolerances, QUANTITY_COUNT};
 use crate::error::{EXIT_FAILURE, EXIT_OK};
@@ -33,6 +33,9 @@ pub struct DiffArgs {
     pub old: PathBuf,
     /// The new report or track input.
     pub new: PathBuf,
+    /// Of IFC or LandXML files with several alignments, the one to compare (in both).
+    #[arg(long, value_name = "NAME")]
+    pub alignment: Option<String>,
     /// Absolute tolerance, in each quantity's unit (rad, 1/m, m/s, 1).
     #[arg(long, value_name = "X", default_value = "1e-9", value_parser = non_negative)]
     pub atol: f64,
@@ -90,8 +93,8 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode, crate::Error> {
         fail_on: args.fail_on,
         max_jump: per_quantity(&args.max_jump),
     };
-    let old = read_report(&args.old)?;
-    let new = read_report(&args.new)?;
+    let old = read_report_of(&args.old, args.alignment.as_deref())?;
+    let new = read_report_of(&args.new, args.alignment.as_deref())?;
     let outcome = diff(&old, &new, &options)?;
     super::write_out(|w| render_to(&outcome, args.format, w))?;
     Ok(ExitCode::from(if outcome.failed() {

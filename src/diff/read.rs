@@ -22,6 +22,18 @@ use std::path::Path;
 
 /// Reads a discontinuity report or builds a track input, whichever `path` is.
 pub fn read_report(path: &Path) -> Result<Report, Error> {
+    read_report_of(path, None)
+}
+
+/// [`read_report`], building only the alignment called `alignment` of an
+/// IFC or LandXML file (required where it holds several).
+pub fn read_report_of(path: &Path, alignment: Option<&str>) -> Result<Report, Error> {
+    if let (Some(name), Some(_)) = (alignment, crate::import::FileKind::of(path)) {
+        let input = crate::input::read_tracks(path, &SettingsOverride::default(), Some(name))?
+            .0
+            .remove(0);
+        return Ok(report_of_input(path, &input, SourceKind::AlignmentFile));
+    }
     match extension(path).as_deref() {
         Some("toml") => read_track_input(path, SourceKind::TrackToml),
         Some("ifc" | "xml" | "landxml") => read_track_input(path, SourceKind::AlignmentFile),
@@ -47,14 +59,19 @@ fn extension(path: &Path) -> Option<String> {
 /// Builds a track input in memory and takes its joints.
 fn read_track_input(path: &Path, kind: SourceKind) -> Result<Report, Error> {
     let input = read_track(path, &SettingsOverride::default())?;
+    Ok(report_of_input(path, &input, kind))
+}
+
+/// The joints of a track input built in memory, as a report of `path`.
+fn report_of_input(path: &Path, input: &crate::input::TrackInput, kind: SourceKind) -> Report {
     let track = Track::new(&input.alignment);
-    Ok(Report {
+    Report {
         path: path.to_path_buf(),
         kind,
         header_line: 0,
         quantities: [true; QUANTITY_COUNT],
         joints: joints(&track).iter().map(Joint::row).collect(),
-    })
+    }
 }
 
 /// The lines of a CSV text that carry data: 1-based line number and text, blank and `#` lines skipped.
