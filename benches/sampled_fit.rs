@@ -16,8 +16,8 @@
 use std::path::Path;
 use std::time::Instant;
 use trackprep::convert::sampled::{fit_with_progress, FitOptions};
-use trackprep::input::{Location, TablePoint};
 use trackprep::output::number::format_f64;
+use trackprep::synthetic::{table_at, SURVEY_NOISE};
 
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
@@ -28,52 +28,6 @@ fn arg(name: &str) -> Option<String> {
 
 fn number(name: &str, default: f64) -> f64 {
     arg(name).and_then(|v| v.parse().ok()).unwrap_or(default)
-}
-
-const NOISE: [f64; 3] = [3e-5, 2e-3, 2e-4];
-
-/// C, e, θ of `table` at s (linear between points).
-fn table_at(table: &[TablePoint], s: f64) -> [f64; 3] {
-    let k = table
-        .partition_point(|p| p.s <= s)
-        .clamp(1, table.len() - 1);
-    let (a, b) = (&table[k - 1], &table[k]);
-    let w = ((s - a.s) / (b.s - a.s)).clamp(0.0, 1.0);
-    let lerp = |x: f64, y: f64| x + (y - x) * w;
-    [
-        lerp(a.curvature, b.curvature),
-        lerp(a.superelevation, b.superelevation),
-        lerp(a.theta, b.theta),
-    ]
-}
-
-fn survey(
-    table: &[TablePoint],
-    samples: usize,
-    ds: f64,
-    start: f64,
-    scale: f64,
-    seed: u64,
-) -> Vec<TablePoint> {
-    let mut rng = trackprep::synthetic::Rng::new(seed);
-    (0..samples)
-        .map(|i| {
-            let s = i as f64 * ds;
-            let v = table_at(table, s);
-            TablePoint {
-                s: start + s,
-                curvature: v[0] + scale * NOISE[0] * rng.normal(),
-                superelevation: v[1] + scale * NOISE[1] * rng.normal(),
-                theta: v[2] + scale * NOISE[2] * rng.normal(),
-                origin: Location {
-                    line: i as u64 + 2,
-                    s_column: 1,
-                    curvature_column: 2,
-                    superelevation_column: 3,
-                },
-            }
-        })
-        .collect()
 }
 
 fn main() {
@@ -95,7 +49,7 @@ fn main() {
     for seed in 1..=seeds {
         let length = samples as f64 * ds;
         let truth = trackprep::synthetic::main_line(length, seed);
-        let points = survey(&truth, samples, ds, start, scale, seed);
+        let points = trackprep::synthetic::survey(&truth, samples, ds, start, scale, seed);
         if let Some(path) = arg("--csv") {
             let mut text = String::from("s,curvature,superelevation,theta\n");
             for p in &points {
@@ -162,7 +116,7 @@ fn main() {
         let resid: Vec<String> = fit
             .residuals
             .iter()
-            .zip(NOISE)
+            .zip(SURVEY_NOISE)
             .map(|(r, sigma)| {
                 if scale > 0.0 {
                     format!("{} rms/σ {:.3}", r.name, r.rms / (scale * sigma))

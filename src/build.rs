@@ -55,6 +55,8 @@ pub struct BuildOutcome {
     pub nodes: Option<WriteStats>,
     /// The joints, in order.
     pub joints: Vec<JointRow>,
+    /// What the user should hear about the track ([`crate::report::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// The folder a build writes to: `out_dir` if given, else the input's folder.
@@ -117,9 +119,10 @@ pub fn build_all(
 /// Puts each closure of an alignment file on the joint at its station (both
 /// in order of station; a segment start is always a joint, unless the
 /// segment before it was left out as zero-length).
-fn attach_closures(joints: &mut [JointRow], closures: &[(f64, [f64; 2])]) {
+fn attach_closures(joints: &mut [JointRow], closures: &[crate::import::Closure]) {
     let mut k = 0;
-    for &(station, misfit) in closures {
+    for c in closures {
+        let (station, misfit) = (c.station, [c.distance, c.direction]);
         let tol = 1e-9 * station.abs().max(1.0);
         while joints
             .get(k)
@@ -284,5 +287,6 @@ pub fn stage_build(
         written: Vec::new(),
         nodes,
         joints,
+        warnings: crate::report::warnings(&track),
     })
 }

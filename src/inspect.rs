@@ -205,8 +205,8 @@ fn describe_alignments(path: &Path, kind: crate::import::FileKind) -> Result<Str
         );
         match a.track_input(path, name, &Default::default()) {
             Ok(input) => {
-                let closures = a.closure(&input.track());
-                let (text, _) = crate::import::closure_report(&a.label(), &closures, 1e-3, 1e-6);
+                let (text, _) =
+                    crate::import::closure_report(&a.label(), &input.closures, 1e-3, 1e-6);
                 for line in text.lines() {
                     let _ = writeln!(out, "  {line}");
                 }

@@ -92,6 +92,57 @@ pub fn main_line(length: f64, seed: u64) -> Vec<TablePoint> {
     points
 }
 
+/// Standard deviations of the synthetic measurement noise of [`survey`]:
+/// curvature [1/m], cant [m], θ [rad].
+pub const SURVEY_NOISE: [f64; 3] = [3e-5, 2e-3, 2e-4];
+
+/// C, e and θ of `table` at `s`, linear between its points (held at the ends).
+pub fn table_at(table: &[TablePoint], s: f64) -> [f64; 3] {
+    let k = table
+        .partition_point(|p| p.s <= s)
+        .clamp(1, table.len() - 1);
+    let (a, b) = (&table[k - 1], &table[k]);
+    let w = ((s - a.s) / (b.s - a.s)).clamp(0.0, 1.0);
+    let lerp = |x: f64, y: f64| x + (y - x) * w;
+    [
+        lerp(a.curvature, b.curvature),
+        lerp(a.superelevation, b.superelevation),
+        lerp(a.theta, b.theta),
+    ]
+}
+
+/// A survey of `table`: `count` samples `ds` metres apart, stationed from
+/// `start`, with normal noise of [`SURVEY_NOISE`] × `scale` drawn from `seed`;
+/// each sample located on its own line of a CSV file (line 2 on).
+pub fn survey(
+    table: &[TablePoint],
+    count: usize,
+    ds: f64,
+    start: f64,
+    scale: f64,
+    seed: u64,
+) -> Vec<TablePoint> {
+    let mut rng = Rng::new(seed);
+    (0..count)
+        .map(|i| {
+            let s = i as f64 * ds;
+            let v = table_at(table, s);
+            TablePoint {
+                s: start + s,
+                curvature: v[0] + scale * SURVEY_NOISE[0] * rng.normal(),
+                superelevation: v[1] + scale * SURVEY_NOISE[1] * rng.normal(),
+                theta: v[2] + scale * SURVEY_NOISE[2] * rng.normal(),
+                origin: Location {
+                    line: i as u64 + 2,
+                    s_column: 1,
+                    curvature_column: 2,
+                    superelevation_column: 3,
+                },
+            }
+        })
+        .collect()
+}
+
 /// A table as CSV text with the SI columns `s,curvature,superelevation,theta`.
 pub fn to_csv(points: &[TablePoint]) -> String {
     let rows: Vec<crate::input::TableRow> = points.iter().copied().map(Into::into).collect();

@@ -6,52 +6,18 @@ use predicates::prelude::*;
 use std::path::Path;
 use std::time::{Duration, SystemTime};
 use trackprep::convert::sampled::{fit, FitOptions};
-use trackprep::input::{read_track, Location, SettingsOverride, TablePoint};
+use trackprep::input::{read_track, SettingsOverride, TablePoint};
+use trackprep::synthetic::{table_at, SURVEY_NOISE as NOISE};
 
 fn trackprep() -> Command {
     Command::cargo_bin("trackprep").unwrap()
 }
 
-/// Standard deviations of the synthetic measurement noise: curvature [1/m], cant [m], θ [rad].
-const NOISE: [f64; 3] = [3e-5, 2e-3, 2e-4];
-
-/// The table's C, e, θ at s (linear between points).
-fn table_at(table: &[TablePoint], s: f64) -> [f64; 3] {
-    let k = table
-        .partition_point(|p| p.s <= s)
-        .clamp(1, table.len() - 1);
-    let (a, b) = (&table[k - 1], &table[k]);
-    let w = ((s - a.s) / (b.s - a.s)).clamp(0.0, 1.0);
-    let lerp = |x: f64, y: f64| x + (y - x) * w;
-    [
-        lerp(a.curvature, b.curvature),
-        lerp(a.superelevation, b.superelevation),
-        lerp(a.theta, b.theta),
-    ]
-}
-
-/// A survey of `table` sampled every `ds` metres, with normal noise of `NOISE` × `scale`.
+/// A survey of `table` sampled every `ds` metres over its length, with the
+/// synthetic noise × `scale`.
 fn survey(table: &[TablePoint], ds: f64, scale: f64, seed: u64) -> Vec<TablePoint> {
-    let mut noise = trackprep::synthetic::Rng::new(seed);
     let end = table.last().unwrap().s;
-    (0..=(end / ds).floor() as usize)
-        .map(|i| {
-            let s = i as f64 * ds;
-            let v = table_at(table, s);
-            TablePoint {
-                s,
-                curvature: v[0] + scale * NOISE[0] * noise.normal(),
-                superelevation: v[1] + scale * NOISE[1] * noise.normal(),
-                theta: v[2] + scale * NOISE[2] * noise.normal(),
-                origin: Location {
-                    line: i as u64 + 2,
-                    s_column: 1,
-                    curvature_column: 2,
-                    superelevation_column: 3,
-                },
-            }
-        })
-        .collect()
+    trackprep::synthetic::survey(table, (end / ds).floor() as usize + 1, ds, 0.0, scale, seed)
 }
 
 /// The survey as CSV text with the given header and per-row formatter.

@@ -2,7 +2,7 @@
 
 use super::{OutputArgs, SettingsArgs};
 use crate::build::{build_all, Progress};
-use crate::report::{summary, warnings, JointLimit};
+use crate::report::{summary, JointLimit};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -76,14 +76,13 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
     let (outcomes, alignments) = built?;
     let mut text = String::new();
     for (k, outcome) in outcomes.iter().enumerate() {
-        let track = outcome.input.track();
-        for warning in warnings(&track) {
+        for warning in &outcome.warnings {
             note!("trackprep: warning: {}: {warning}", outcome.input.name);
         }
         let closure = alignments.get(k).map(|a| {
             crate::import::closure_report(
                 &a.label(),
-                &a.closure(&track),
+                &outcome.input.closures,
                 args.closure_tolerance,
                 args.closure_angle,
             )

@@ -1423,30 +1423,8 @@ mod tests {
         seed: u64,
     ) -> (Vec<TablePoint>, Vec<TablePoint>) {
         let truth = crate::synthetic::main_line(length, seed);
-        let mut noise = crate::synthetic::Rng::new(seed);
-        let mut k = 1;
-        let samples = (0..(length / ds) as usize)
-            .map(|i| {
-                let x = i as f64 * ds;
-                while truth[k].s <= x {
-                    k += 1;
-                }
-                let (a, b) = (&truth[k - 1], &truth[k]);
-                let w = (x - a.s) / (b.s - a.s);
-                let lerp = |p: f64, q: f64| p + (q - p) * w;
-                TablePoint {
-                    s: start + x,
-                    curvature: lerp(a.curvature, b.curvature) + 3e-5 * noise.normal(),
-                    superelevation: lerp(a.superelevation, b.superelevation)
-                        + 2e-3 * noise.normal(),
-                    theta: lerp(a.theta, b.theta) + 2e-4 * noise.normal(),
-                    origin: Location {
-                        line: i as u64 + 2,
-                        ..Location::default()
-                    },
-                }
-            })
-            .collect();
+        let samples =
+            crate::synthetic::survey(&truth, (length / ds) as usize, ds, start, 1.0, seed);
         (samples, truth)
     }
 

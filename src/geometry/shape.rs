@@ -273,15 +273,7 @@ mod tests {
             Shape::Viennese,
         ] {
             assert!(shape.slope(0.0).abs() < 1e-15 && shape.slope(1.0).abs() < 1e-15);
-        }
-        // Exactly zero, so a joint's rate jump is exactly zero too.
-        for shape in [
-            Shape::Bloss,
-            Shape::Cosine,
-            Shape::Sine,
-            Shape::Helmert,
-            Shape::Viennese,
-        ] {
+            // Exactly zero, so a joint's rate jump is exactly zero too.
             assert_eq!(
                 (shape.slope(0.0), shape.slope(1.0)),
                 (0.0, 0.0),

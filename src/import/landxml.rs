@@ -1134,6 +1134,16 @@ mod tests {
 
     const METRIC: &str = r#"<Metric linearUnit="meter" angularUnit="decimal degrees" directionUnit="decimal degrees"/>"#;
 
+    /// A metric file with one alignment `name`: a 10 m line east, then `after` on a line of its own.
+    fn short_line(name: &str, after: &str) -> String {
+        doc(
+            METRIC,
+            &format!(
+                "<Alignments><Alignment name=\"{name}\"><CoordGeom><Line length=\"10\"><Start>0 0</Start><End>10 0</End></Line></CoordGeom>\n{after}\n</Alignment></Alignments>"
+            ),
+        )
+    }
+
     fn read_str(text: &str) -> Result<ImportedFile, Error> {
         read(Path::new("t.xml"), text)
     }
@@ -1360,11 +1370,9 @@ mod tests {
     #[test]
     fn profile_errors() {
         let with = |prof: &str| {
-            doc(
-                METRIC,
-                &format!(
-                    "<Alignments><Alignment name=\"P\"><CoordGeom><Line length=\"10\"><Start>0 0</Start><End>10 0</End></Line></CoordGeom>\n<Profile><ProfAlign name=\"p\">\n{prof}\n</ProfAlign></Profile></Alignment></Alignments>"
-                ),
+            short_line(
+                "P",
+                &format!("<Profile><ProfAlign name=\"p\">\n{prof}\n</ProfAlign></Profile>"),
             )
         };
         let e = input_err(&with("<PVI>0 1</PVI><CircCurve radius=\"1000\" length=\"50\">100 2</CircCurve><PVI>200 1</PVI>"));
@@ -1387,14 +1395,7 @@ mod tests {
 
     #[test]
     fn cant_errors() {
-        let with = |cant: &str| {
-            doc(
-                METRIC,
-                &format!(
-                    "<Alignments><Alignment name=\"C\"><CoordGeom><Line length=\"10\"><Start>0 0</Start><End>10 0</End></Line></CoordGeom>\n{cant}\n</Alignment></Alignments>"
-                ),
-            )
-        };
+        let with = |cant: &str| short_line("C", cant);
         let e = input_err(&with("<Cant name=\"c\"/>"));
         assert!(e.message.contains("gauge"), "{}", e.message);
         let e = input_err(&with("<Cant name=\"c\" gauge=\"1.5\"><CantStation station=\"0\" appliedCant=\"1\" curvature=\"left\"/></Cant>"));

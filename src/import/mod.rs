@@ -203,35 +203,13 @@ impl ImportedAlignment {
             "cant",
         )
         .map_err(at)?;
-        let vertical = vertical
-            .into_iter()
-            .map(|piece| match piece {
-                Piece::Element(e) => e,
-                Piece::Fill { start, end, value } => Element {
-                    start,
-                    end,
-                    law: VerticalLaw::Arc {
-                        start: value,
-                        end: value,
-                    },
-                },
-            })
-            .collect();
-        let cant = cant
-            .into_iter()
-            .map(|piece| match piece {
-                Piece::Element(e) => e,
-                Piece::Fill { start, end, value } => Element {
-                    start,
-                    end,
-                    law: CantLaw {
-                        start: value,
-                        end: value,
-                        shape: Shape::Linear,
-                    },
-                },
-            })
-            .collect();
+        // A fill is a constant gradient, a constant cant.
+        let vertical = elements(vertical, |v| VerticalLaw::Arc { start: v, end: v });
+        let cant = elements(cant, |v| CantLaw {
+            start: v,
+            end: v,
+            shape: Shape::Linear,
+        });
         let alignment = Alignment::new(
             self.horizontal.clone(),
             vertical,
@@ -248,11 +226,7 @@ impl ImportedAlignment {
             alignment,
             closures: Vec::new(),
         };
-        input.closures = self
-            .closure(&input.track())
-            .iter()
-            .map(|c| (c.station, [c.distance, c.direction]))
-            .collect();
+        input.closures = self.closure(&input.track());
         Ok(input)
     }
 
@@ -327,6 +301,21 @@ fn law_theta(e: &Element<VerticalLaw>, stationing: Stationing) -> (f64, f64) {
 enum Piece<L> {
     Element(Element<L>),
     Fill { start: f64, end: f64, value: f64 },
+}
+
+/// The elements of `pieces`, each fill made an element of the constant law `fill(value)`.
+fn elements<L>(pieces: Vec<Piece<L>>, fill: impl Fn(f64) -> L) -> Vec<Element<L>> {
+    pieces
+        .into_iter()
+        .map(|piece| match piece {
+            Piece::Element(e) => e,
+            Piece::Fill { start, end, value } => Element {
+                start,
+                end,
+                law: fill(value),
+            },
+        })
+        .collect()
 }
 
 /// `list` made to cover `first..last` exactly: stretches before, between and

@@ -364,10 +364,9 @@ pub struct TrackInput {
     pub settings: Settings,
     /// The horizontal, vertical and cant layouts of the rows.
     pub alignment: Alignment,
-    /// Of an alignment file: per horizontal segment start after the first,
-    /// its station and the misfit of its stated start (position [m],
-    /// direction [rad]) against the integrated track, for the joints report.
-    pub closures: Vec<(f64, [f64; 2])>,
+    /// Of an alignment file: the misfit of every stated horizontal segment
+    /// start after the first against the integrated track (empty otherwise).
+    pub closures: Vec<crate::import::Closure>,
 }
 
 impl TrackInput {
@@ -494,12 +493,8 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
                 names.join(", ")
             )));
         }
-        let mut input = inputs.remove(0);
-        input.name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "track".to_string());
-        return Ok(input);
+        // A single alignment is named for the file's stem (`output_names`).
+        return Ok(inputs.remove(0));
     }
     let is_toml = match file::is_stdin(path) {
         true => looks_like_toml(&read_text(path)?),

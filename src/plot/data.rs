@@ -197,37 +197,22 @@ impl PlotData {
     pub fn from_node_file(path: &Path, report: Option<&Path>) -> Result<PlotData, Error> {
         let name = nodes_name(path);
         let nodes = NodeReader::open(path)?;
-        match report {
+        let data = match report {
             Some(report) => {
                 let mut rows = ReportRows::open(report)?;
                 let data = from_stream(&name, nodes, true, |s| rows.at(s))?;
                 // A damaged report is refused, as when it was read whole, even past the last joint.
                 while rows.reader.next_row()?.is_some() {}
-                if data.node_count == 0 {
-                    return Err(InputError::new(
-                        path,
-                        0,
-                        0,
-                        "a node file with no nodes: nothing to plot",
-                    )
-                    .into());
-                }
-                Ok(data)
+                data
             }
-            None => {
-                let data = from_stream(&name, nodes, false, |_| Ok(None))?;
-                if data.node_count == 0 {
-                    return Err(InputError::new(
-                        path,
-                        0,
-                        0,
-                        "a node file with no nodes: nothing to plot",
-                    )
-                    .into());
-                }
-                Ok(data)
-            }
+            None => from_stream(&name, nodes, false, |_| Ok(None))?,
+        };
+        if data.node_count == 0 {
+            return Err(
+                InputError::new(path, 0, 0, "a node file with no nodes: nothing to plot").into(),
+            );
         }
+        Ok(data)
     }
 
     /// Smallest and largest s.
