@@ -1,5 +1,6 @@
 //! The `build` pipeline: input → track → mesh and joints → files.
 
+use crate::columns::NodeColumns;
 use crate::error::Error;
 use crate::geometry::Track;
 use crate::input::{read_track, SettingsOverride, TrackInput};
@@ -96,8 +97,21 @@ pub fn build_all(
 ) -> Result<(Vec<BuildOutcome>, Vec<crate::import::ImportedAlignment>), Error> {
     check_formats(output)?;
     let (inputs, alignments) = crate::input::read_tracks(path, overrides, only)?;
+    Ok((build_inputs(inputs, out_dir, output, progress)?, alignments))
+}
+
+/// Builds inputs already read (the tracks of one file) into `out_dir` (by
+/// default the folder of the first input) as one output set: all files of
+/// all tracks, or none. Returns the outcomes in order.
+pub fn build_inputs(
+    inputs: Vec<TrackInput>,
+    out_dir: Option<&Path>,
+    output: &OutputOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<BuildOutcome>, Error> {
+    check_formats(output)?;
     let Some(first) = inputs.first() else {
-        return Ok((Vec::new(), alignments));
+        return Ok(Vec::new());
     };
     let lock = OutputLock::acquire(&output_dir(&first.path, out_dir))?;
     let files = input_files(first);
@@ -113,7 +127,44 @@ pub fn build_all(
         let n = output_paths(&o.input.name, Path::new(""), output).len();
         o.written = written.by_ref().take(n).collect();
     }
-    Ok((outcomes, alignments))
+    Ok(outcomes)
+}
+
+/// The joints report of `input`'s track, with the closures of an alignment file.
+fn joint_rows(track: &Track, input: &TrackInput) -> Vec<JointRow> {
+    let mut rows: Vec<JointRow> = joints(track).iter().map(|j| j.row()).collect();
+    attach_closures(&mut rows, &input.closures);
+    rows
+}
+
+/// A track built in memory, column by column, without writing a file: what
+/// the files of [`build`] hold, for in-process callers (the Python package).
+#[derive(Debug, Clone)]
+pub struct BuiltColumns {
+    /// Number of segments.
+    pub segments: usize,
+    /// Track length [m].
+    pub length: f64,
+    /// The node file's columns.
+    pub nodes: NodeColumns,
+    /// The joints report, row by row.
+    pub joints: Vec<JointRow>,
+    /// What the user should hear about the track ([`crate::report::warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// Builds `input` and meshes it into columns: the values `<name>.nodes.csv`
+/// and `<name>.joints.csv` would hold.
+pub fn build_columns(input: &TrackInput) -> BuiltColumns {
+    let track = Track::new(&input.alignment);
+    let mesh = Mesh::new(&track, input.settings.spacing);
+    BuiltColumns {
+        segments: track.segments().len(),
+        length: track.length(),
+        nodes: NodeColumns::of(&mesh),
+        joints: joint_rows(&track, input),
+        warnings: crate::report::warnings(&track),
+    }
 }
 
 /// Puts each closure of an alignment file on the joint at its station (both
@@ -232,8 +283,7 @@ pub fn stage_build(
     }
     let track = Track::new(&input.alignment);
     let mesh = Mesh::new(&track, input.settings.spacing);
-    let mut joints: Vec<JointRow> = joints(&track).iter().map(|j| j.row()).collect();
-    attach_closures(&mut joints, &input.closures);
+    let joints = joint_rows(&track, &input);
     let mut nodes = None;
     let mut paths = paths.into_iter();
     // Every format writes every node once.

@@ -117,6 +117,102 @@ pub fn node_header() -> String {
         .join(",")
 }
 
+/// A value as the node file holds it: `-0` is written `0` and a non-finite
+/// value is an empty field, so both read back as `0` and NaN.
+pub fn as_written(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else if x.is_finite() {
+        x
+    } else {
+        f64::NAN
+    }
+}
+
+/// The nodes of a mesh column by column, with the values the node file
+/// holds ([`as_written`]): what in-process callers (the Python package)
+/// take instead of parsing CSV.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NodeColumns {
+    /// Per numeric column of [`NODE_COLUMNS`], in order: one value per node.
+    pub values: Vec<Vec<f64>>,
+    /// The 0-based segment index of every node.
+    pub segment: Vec<usize>,
+    /// The segment kind of every node.
+    pub kind: Vec<SegmentKind>,
+}
+
+impl NodeColumns {
+    /// Every node of `mesh`, computed chunk by chunk in parallel straight
+    /// into the columns (no row buffer of the whole mesh).
+    pub fn of(mesh: &crate::mesh::Mesh<'_>) -> NodeColumns {
+        use rayon::prelude::*;
+        let n = mesh.len();
+        let mut values = vec![vec![0.0; n]; NUMBER_COLUMNS];
+        let mut segment = vec![0; n];
+        let mut kind = vec![SegmentKind::Tangent; n];
+        let ranges: Vec<_> = mesh.chunk_ranges().collect();
+        // Each chunk gets its own disjoint window of every column.
+        let mut windows: Vec<Window<'_>> = Vec::with_capacity(ranges.len());
+        let mut rest_values: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
+        let (mut rest_segment, mut rest_kind) = (segment.as_mut_slice(), kind.as_mut_slice());
+        for r in &ranges {
+            let len = r.len();
+            let mut cols = Vec::with_capacity(NUMBER_COLUMNS);
+            for v in rest_values.iter_mut() {
+                let (head, tail) = std::mem::take(v).split_at_mut(len);
+                cols.push(head);
+                *v = tail;
+            }
+            let (seg, seg_tail) = std::mem::take(&mut rest_segment).split_at_mut(len);
+            let (kin, kin_tail) = std::mem::take(&mut rest_kind).split_at_mut(len);
+            (rest_segment, rest_kind) = (seg_tail, kin_tail);
+            windows.push(Window {
+                values: cols,
+                segment: seg,
+                kind: kin,
+            });
+        }
+        ranges
+            .into_par_iter()
+            .zip(windows)
+            .for_each_init(Vec::new, |nodes, (range, mut w)| {
+                nodes.clear();
+                mesh.nodes_into(range, nodes);
+                for (i, node) in nodes.iter().enumerate() {
+                    let row = NodeRow::from(node);
+                    for (col, v) in w.values.iter_mut().zip(row.values) {
+                        col[i] = as_written(v);
+                    }
+                    w.segment[i] = row.segment;
+                    w.kind[i] = row.kind;
+                }
+            });
+        NodeColumns {
+            values,
+            segment,
+            kind,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.segment.len()
+    }
+
+    /// Whether there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.segment.is_empty()
+    }
+}
+
+/// One chunk's rows of every column of a [`NodeColumns`] being filled.
+struct Window<'a> {
+    values: Vec<&'a mut [f64]>,
+    segment: &'a mut [usize],
+    kind: &'a mut [SegmentKind],
+}
+
 /// A node as files hold it: the numeric columns in order (NaN where
 /// undefined), the segment index and the kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -317,6 +413,43 @@ impl<'de> serde::Deserialize<'de> for NodeRow {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn node_columns_hold_what_the_node_file_holds() {
+        let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/data/table1.toml"));
+        let overrides = crate::input::SettingsOverride {
+            spacing: Some(0.01),
+            ..Default::default()
+        };
+        let input = crate::input::read_track(path, &overrides).unwrap();
+        let track = input.track();
+        let mesh = crate::mesh::Mesh::new(&track, input.settings.spacing);
+        assert!(mesh.chunk_ranges().count() > 1, "more than one chunk");
+        let columns = NodeColumns::of(&mesh);
+        let mut csv = Vec::new();
+        crate::output::csv::write_nodes(&mesh, &mut csv).unwrap();
+        let text = String::from_utf8(csv).unwrap();
+        let mut rows = 0;
+        for (i, line) in text.lines().skip(1).enumerate() {
+            let row = NodeRow::from_fields(line.split(',')).unwrap();
+            for (k, v) in row.values.iter().enumerate() {
+                let ours = columns.values[k][i];
+                assert!(
+                    ours.to_bits() == v.to_bits() || (ours.is_nan() && v.is_nan()),
+                    "node {i}, {}: {ours} against the file's {v}",
+                    NODE_COLUMNS[k].name
+                );
+            }
+            assert_eq!(
+                (columns.segment[i], columns.kind[i]),
+                (row.segment, row.kind)
+            );
+            rows += 1;
+        }
+        assert_eq!(rows, columns.len());
+        assert_eq!(as_written(-0.0).to_bits(), 0.0f64.to_bits());
+        assert!(as_written(f64::INFINITY).is_nan());
+    }
 
     #[test]
     fn the_header_is_the_spec_header() {

@@ -18,8 +18,9 @@ use crate::lv::criteria::{self, Limits, Measurement, Wheel};
 use crate::lv::estimate;
 use crate::lv::inverse::{self, ClimbProfile, PrescribedClimb};
 use crate::lv::nadal::{self, ClimbVelocity, FrictionSense};
+use crate::lv::table::{Cell, Table};
 use crate::lv::timeseries;
-use crate::number::{format_f64, push_f64, push_opt};
+use crate::number::format_f64;
 use crate::{Error, InputError};
 
 /// Which way the flange component of friction acts on the wheel.
@@ -298,17 +299,8 @@ fn single(option: &str, text: &str) -> Result<f64, Error> {
     Ok(v[0])
 }
 
-fn csv_row(out: &mut Vec<u8>, values: &[Option<f64>]) {
-    for (i, v) in values.iter().enumerate() {
-        if i > 0 {
-            out.push(b',');
-        }
-        push_opt(out, *v);
-    }
-    out.push(b'\n');
-}
-
-fn check_gamma(gamma_deg: f64) -> Result<f64, Error> {
+/// γ_c given in degrees, checked to lie in [0, 90], in radians.
+pub fn check_gamma(gamma_deg: f64) -> Result<f64, Error> {
     if !gamma_deg.is_finite() || !(0.0..=90.0).contains(&gamma_deg) {
         return Err(Error::Usage(format!(
             "--gamma-c must lie in [0, 90] degrees, got {gamma_deg}"
@@ -330,7 +322,9 @@ pub fn run_lv(args: &LvArgs) -> Result<ExitCode, Error> {
     let sense: FrictionSense = args.friction_sense.into();
     let climb = climb_velocity_arg(args);
     if args.sweep {
-        return run_lv_sweep(args, climb, sense);
+        let table = sweep_table(args)?;
+        emit(args.out.as_deref(), &table.to_csv(), &[])?;
+        return Ok(ExitCode::from(EXIT_OK));
     }
     let alpha_deg = single("flange-angle", &args.flange_angle)?;
     let alpha = alpha_deg.to_radians();
@@ -417,11 +411,11 @@ pub fn run_lv(args: &LvArgs) -> Result<ExitCode, Error> {
     Ok(ExitCode::from(EXIT_OK))
 }
 
-fn run_lv_sweep(
-    args: &LvArgs,
-    climb: ClimbVelocity,
-    sense: FrictionSense,
-) -> Result<ExitCode, Error> {
+/// The table of `trackprep lv --sweep`: one row per flange angle, μ and
+/// speed of the ranges of `args`.
+pub fn sweep_table(args: &LvArgs) -> Result<Table, Error> {
+    let sense: FrictionSense = args.friction_sense.into();
+    let climb = climb_velocity_arg(args);
     let alphas_deg = parse_range("flange-angle", &args.flange_angle)?;
     let mus = parse_range("mu", &args.mu)?;
     let speeds = match &args.speed {
@@ -457,29 +451,33 @@ fn run_lv_sweep(
             rows.push((a, r));
         }
     }
-    let mut out = Vec::with_capacity(rows.len() * 160);
-    out.extend_from_slice(
-        b"flange_angle_deg,mu,speed_m_s,climb_velocity_m_s,gamma_c_deg,tan_alpha,nadal_lv,c_l,c_v,spatial_lv\n",
-    );
+    let mut table = Table::new(&[
+        "flange_angle_deg",
+        "mu",
+        "speed_m_s",
+        "climb_velocity_m_s",
+        "gamma_c_deg",
+        "tan_alpha",
+        "nadal_lv",
+        "c_l",
+        "c_v",
+        "spatial_lv",
+    ]);
     for (alpha_deg, r) in &rows {
-        csv_row(
-            &mut out,
-            &[
-                Some(*alpha_deg),
-                Some(r.mu),
-                r.speed,
-                r.climb_velocity,
-                r.gamma_c.map(f64::to_degrees),
-                Some(r.alpha.tan()),
-                Some(r.nadal),
-                Some(r.coefficients.c_l),
-                Some(r.coefficients.c_v),
-                r.spatial,
-            ],
-        );
+        table.push_numbers(&[
+            Some(*alpha_deg),
+            Some(r.mu),
+            r.speed,
+            r.climb_velocity,
+            r.gamma_c.map(f64::to_degrees),
+            Some(r.alpha.tan()),
+            Some(r.nadal),
+            Some(r.coefficients.c_l),
+            Some(r.coefficients.c_v),
+            r.spatial,
+        ]);
     }
-    emit(args.out.as_deref(), &out, &[])?;
-    Ok(ExitCode::from(EXIT_OK))
+    Ok(table)
 }
 
 /// The curvature k = 1/R [1/m] of the climb command's curve.
@@ -514,6 +512,21 @@ fn curvature(args: &ClimbArgs) -> Result<f64, Error> {
 
 /// Runs `trackprep climb`.
 pub fn run_climb(args: &ClimbArgs) -> Result<ExitCode, Error> {
+    let table = climb_table(args, None)?;
+    let mut reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
+    reads.extend(args.accelerations.as_deref());
+    emit(args.out.as_deref(), &table.to_csv(), &reads)?;
+    for n in &table.notes {
+        note!("{n}");
+    }
+    Ok(ExitCode::from(EXIT_OK))
+}
+
+/// The table of `trackprep climb`, with its notes: the prescribed climb, or
+/// with `args.accelerations` the estimate from measured accelerations, read
+/// from `accelerations_text` instead of the file where given (the file name
+/// then only labels messages).
+pub fn climb_table(args: &ClimbArgs, accelerations_text: Option<&str>) -> Result<Table, Error> {
     let alpha = args.flange_angle.to_radians();
     nadal::check_flange_and_friction(alpha, args.mu)?;
     if !args.speed.is_finite() || args.speed <= 0.0 {
@@ -542,20 +555,22 @@ pub fn run_climb(args: &ClimbArgs) -> Result<ExitCode, Error> {
     } else {
         format!("{} m", format_f64(1.0 / k))
     };
-    note!(
+    let first = format!(
         "climb: flange angle {} deg, mu {}, speed {} m/s, radius {radius_text}, bank angle {} deg",
         format_f64(args.flange_angle),
         format_f64(args.mu),
         format_f64(args.speed),
         format_f64(args.bank_angle)
     );
-    match &args.accelerations {
-        Some(path) => run_estimate(&model, path, args),
-        None => run_prescribed(model, args),
-    }
+    let mut table = match &args.accelerations {
+        Some(path) => estimate_table(&model, path, accelerations_text, args),
+        None => prescribed_table(model, args),
+    }?;
+    table.notes.insert(0, first);
+    Ok(table)
 }
 
-fn run_prescribed(model: ClimbModel, args: &ClimbArgs) -> Result<ExitCode, Error> {
+fn prescribed_table(model: ClimbModel, args: &ClimbArgs) -> Result<Table, Error> {
     let missing = |name: &str| Error::Usage(format!("--{name} is needed for a prescribed climb"));
     let climb = PrescribedClimb {
         model,
@@ -570,14 +585,32 @@ fn run_prescribed(model: ClimbModel, args: &ClimbArgs) -> Result<ExitCode, Error
     let samples = climb.run(args.steps)?;
     let alpha = climb.model.alpha;
     let nadal_lv = nadal::nadal_limit(alpha, climb.mu);
-    let mut out = Vec::with_capacity(samples.len() * 400);
-    out.extend_from_slice(
-        b"t_s,climb_m,climb_velocity_m_s,climb_acceleration_m_s2,rise_m,gamma_c_deg,\
-acc_long_m_s2,acc_lat_m_s2,acc_vert_m_s2,centrifugal_long_m_s2,centrifugal_lat_m_s2,centrifugal_vert_m_s2,\
-coriolis_long_m_s2,coriolis_lat_m_s2,coriolis_vert_m_s2,acc_tangential_m_s2,acc_normal_m_s2,\
-zero_tangential_climb_acceleration_m_s2,normal_force_n,lateral_force_n,vertical_force_n,\
-lv_required,lv_spatial_quasi_static,lv_nadal\n",
-    );
+    let mut table = Table::new(&[
+        "t_s",
+        "climb_m",
+        "climb_velocity_m_s",
+        "climb_acceleration_m_s2",
+        "rise_m",
+        "gamma_c_deg",
+        "acc_long_m_s2",
+        "acc_lat_m_s2",
+        "acc_vert_m_s2",
+        "centrifugal_long_m_s2",
+        "centrifugal_lat_m_s2",
+        "centrifugal_vert_m_s2",
+        "coriolis_long_m_s2",
+        "coriolis_lat_m_s2",
+        "coriolis_vert_m_s2",
+        "acc_tangential_m_s2",
+        "acc_normal_m_s2",
+        "zero_tangential_climb_acceleration_m_s2",
+        "normal_force_n",
+        "lateral_force_n",
+        "vertical_force_n",
+        "lv_required",
+        "lv_spatial_quasi_static",
+        "lv_nadal",
+    ]);
     let mut worst: Option<(f64, f64)> = None;
     for s in &samples {
         let k = &s.kinematics;
@@ -590,39 +623,34 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
                 worst = Some((lv, s.t));
             }
         }
-        csv_row(
-            &mut out,
-            &[
-                Some(s.t),
-                Some(s.climb),
-                Some(s.climb_velocity),
-                Some(s.climb_acceleration),
-                Some(s.rise),
-                Some(s.gamma_c.to_degrees()),
-                Some(acc.x),
-                Some(acc.y),
-                Some(acc.z),
-                Some(cen.x),
-                Some(cen.y),
-                Some(cen.z),
-                Some(cor.x),
-                Some(cor.y),
-                Some(cor.z),
-                Some(k.acceleration.dot(&k.t_w)),
-                Some(k.acceleration.dot(&k.n_w)),
-                Some(s.zero_tangential_climb_acceleration),
-                s.forces.map(|f| f.normal),
-                s.forces.map(|f| f.lateral),
-                s.forces.map(|f| f.vertical),
-                lv,
-                s.spatial_limit,
-                Some(nadal_lv),
-            ],
-        );
+        table.push_numbers(&[
+            Some(s.t),
+            Some(s.climb),
+            Some(s.climb_velocity),
+            Some(s.climb_acceleration),
+            Some(s.rise),
+            Some(s.gamma_c.to_degrees()),
+            Some(acc.x),
+            Some(acc.y),
+            Some(acc.z),
+            Some(cen.x),
+            Some(cen.y),
+            Some(cen.z),
+            Some(cor.x),
+            Some(cor.y),
+            Some(cor.z),
+            Some(k.acceleration.dot(&k.t_w)),
+            Some(k.acceleration.dot(&k.n_w)),
+            Some(s.zero_tangential_climb_acceleration),
+            s.forces.map(|f| f.normal),
+            s.forces.map(|f| f.lateral),
+            s.forces.map(|f| f.vertical),
+            lv,
+            s.spatial_limit,
+            Some(nadal_lv),
+        ]);
     }
-    let reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
-    emit(args.out.as_deref(), &out, &reads)?;
-    note!(
+    table.notes.push(format!(
         "climb: prescribed {} rise of {} m in {} s; Nadal L/V {} (P2-12)",
         args.profile.to_possible_value().map_or_else(
             || format!("{:?}", climb.profile),
@@ -631,30 +659,43 @@ lv_required,lv_spatial_quasi_static,lv_nadal\n",
         format_f64(climb.flange_height),
         format_f64(climb.climb_time),
         format_f64(nadal_lv)
-    );
+    ));
     if let Some((lv, t)) = worst {
-        note!(
+        table.notes.push(format!(
             "climb: largest L/V needed {} at t = {} s",
             format_f64(lv),
             format_f64(t)
-        );
+        ));
     }
     if samples
         .iter()
         .any(|s| s.forces.is_none_or(|f| f.normal < 0.0))
     {
-        note!("climb: note: some samples need a negative normal force or hit friction lock (empty fields)");
+        table.notes.push("climb: note: some samples need a negative normal force or hit friction lock (empty fields)".into());
     }
-    Ok(ExitCode::from(EXIT_OK))
+    Ok(table)
 }
 
-fn run_estimate(model: &ClimbModel, path: &Path, args: &ClimbArgs) -> Result<ExitCode, Error> {
-    let table = timeseries::read_table_from(
-        open_capped(path)?,
-        path,
-        &["t", "a_long", "a_lat", "a_vert"],
-        &[],
-    )?;
+/// The measured series of `path`, or of `text` (labelled `path`) where given.
+fn read_series(
+    path: &Path,
+    text: Option<&str>,
+    required: &[&'static str],
+    optional: &[&'static str],
+) -> Result<timeseries::Table, Error> {
+    match text {
+        Some(text) => timeseries::read_table_from(text.as_bytes(), path, required, optional),
+        None => timeseries::read_table_from(open_capped(path)?, path, required, optional),
+    }
+}
+
+fn estimate_table(
+    model: &ClimbModel,
+    path: &Path,
+    text: Option<&str>,
+    args: &ClimbArgs,
+) -> Result<Table, Error> {
+    let table = read_series(path, text, &["t", "a_long", "a_lat", "a_vert"], &[])?;
     if table.len() < 2 {
         return Err(
             InputError::new(path, 0, 0, "the climb estimate needs at least two samples").into(),
@@ -667,39 +708,41 @@ fn run_estimate(model: &ClimbModel, path: &Path, args: &ClimbArgs) -> Result<Exi
         .map(|i| Vector3::new(col("a_long")[i], col("a_lat")[i], col("a_vert")[i]))
         .collect();
     let est = estimate::estimate_climb(model, &times, &acc, args.flange_height)?;
-    let mut out = Vec::with_capacity(est.samples.len() * 100);
-    out.extend_from_slice(
-        b"t_s,climb_acceleration_m_s2,climb_velocity_m_s,climb_m,rise_m,over_flange\n",
-    );
+    let mut out = Table::new(&[
+        "t_s",
+        "climb_acceleration_m_s2",
+        "climb_velocity_m_s",
+        "climb_m",
+        "rise_m",
+        "over_flange",
+    ]);
     for s in &est.samples {
-        for x in [s.t, s.climb_acceleration, s.climb_velocity, s.climb, s.rise] {
-            push_f64(&mut out, x);
-            out.push(b',');
-        }
-        out.extend_from_slice(if s.over_flange { b"1\n" } else { b"0\n" });
+        let mut row: Vec<Cell> = [s.t, s.climb_acceleration, s.climb_velocity, s.climb, s.rise]
+            .iter()
+            .map(|&x| Cell::Number(Some(x)))
+            .collect();
+        row.push(Cell::Flag(s.over_flange));
+        out.rows.push(row);
     }
-    let mut reads: Vec<&Path> = args.track.iter().map(PathBuf::as_path).collect();
-    reads.push(path);
-    emit(args.out.as_deref(), &out, &reads)?;
-    match est.over_flange_at {
-        Some(t) => note!(
+    out.notes.push(match est.over_flange_at {
+        Some(t) => format!(
             "climb: estimated rise passes the flange height {} m at t = {} s",
             format_f64(args.flange_height),
             format_f64(t)
         ),
-        None => note!(
+        None => format!(
             "climb: estimated rise stays below the flange height {} m",
             format_f64(args.flange_height)
         ),
-    }
-    Ok(ExitCode::from(EXIT_OK))
+    });
+    Ok(out)
 }
 
-/// Reads the measured L and V of `criteria`.
-fn read_measurement(path: &Path) -> Result<Measurement, Error> {
-    let table = timeseries::read_table_from(
-        open_capped(path)?,
+/// Reads the measured L and V of `criteria` from `path`, or from `text` where given.
+fn read_measurement(path: &Path, text: Option<&str>) -> Result<Measurement, Error> {
+    let table = read_series(
         path,
+        text,
         &[],
         &["t", "distance", "l_left", "v_left", "l_right", "v_right"],
     )?;
@@ -752,6 +795,26 @@ fn read_measurement(path: &Path) -> Result<Measurement, Error> {
 
 /// Runs `trackprep criteria`.
 pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
+    let (table, violation) = criteria_table(args, None)?;
+    emit(args.out.as_deref(), &table.to_csv(), &[&args.input])?;
+    for n in &table.notes {
+        note!("{n}");
+    }
+    Ok(ExitCode::from(if violation {
+        EXIT_FAILURE
+    } else {
+        EXIT_OK
+    }))
+}
+
+/// The exceedance table of `trackprep criteria`, with its notes, and whether
+/// any exceedance violates its criterion; the measured series are read from
+/// `measured_text` instead of `args.input` where given (the name then only
+/// labels messages).
+pub fn criteria_table(
+    args: &CriteriaArgs,
+    measured_text: Option<&str>,
+) -> Result<(Table, bool), Error> {
     let limits = Limits {
         axle_sum: args.axle_sum_limit,
         aar_wheel: args.aar_limit,
@@ -762,20 +825,28 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
         ..Limits::standard(args.flange_angle.to_radians(), args.mu)
     };
     limits.check()?;
-    let mut m = read_measurement(&args.input)?;
+    let mut m = read_measurement(&args.input, measured_text)?;
     if let Some(v) = args.speed {
         m = m.with_speed(v)?;
     }
     let eval = criteria::evaluate(&m, &limits)?;
-    let mut out = Vec::with_capacity(eval.exceedances.len() * 160 + 200);
-    out.extend_from_slice(
-        b"criterion,channel,limit,start_time_s,end_time_s,duration_s,start_distance_m,end_distance_m,distance_m,peak,peak_time_s,censored,violation\n",
-    );
+    let mut out = Table::new(&[
+        "criterion",
+        "channel",
+        "limit",
+        "start_time_s",
+        "end_time_s",
+        "duration_s",
+        "start_distance_m",
+        "end_distance_m",
+        "distance_m",
+        "peak",
+        "peak_time_s",
+        "censored",
+        "violation",
+    ]);
     for e in &eval.exceedances {
-        out.extend_from_slice(e.criterion.name().as_bytes());
-        out.push(b',');
-        out.extend_from_slice(e.channel.as_bytes());
-        out.push(b',');
+        let mut row = vec![Cell::Text(e.criterion.name()), Cell::Text(e.channel)];
         let fields = [
             Some(e.limit),
             e.time.map(|t| t.0),
@@ -788,20 +859,17 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
             Some(e.peak).filter(|p| p.is_finite()),
             e.peak_time,
         ];
-        for f in fields {
-            push_opt(&mut out, f);
-            out.push(b',');
-        }
-        out.extend_from_slice(if e.censored { b"1," } else { b"0," });
-        out.extend_from_slice(if e.violation { b"1\n" } else { b"0\n" });
+        row.extend(fields.into_iter().map(Cell::Number));
+        row.push(Cell::Flag(e.censored));
+        row.push(Cell::Flag(e.violation));
+        out.rows.push(row);
     }
-    emit(args.out.as_deref(), &out, &[&args.input])?;
-    note!(
+    out.notes.push(format!(
         "criteria: flange angle {} deg, mu {}: Nadal limit {} (P2-12)",
         format_f64(args.flange_angle),
         format_f64(args.mu),
         format_f64(nadal::nadal_limit(limits.alpha, limits.mu))
-    );
+    ));
     for c in [
         criteria::Criterion::NadalSingleWheel,
         criteria::Criterion::WeinstockAxleSum,
@@ -810,7 +878,8 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
         criteria::Criterion::Fra5ft,
     ] {
         if let Some((_, why)) = eval.skipped.iter().find(|(s, _)| *s == c) {
-            note!("criteria: {}: not evaluated ({why})", c.name());
+            out.notes
+                .push(format!("criteria: {}: not evaluated ({why})", c.name()));
             continue;
         }
         let of: Vec<_> = eval
@@ -819,20 +888,16 @@ pub fn run_criteria(args: &CriteriaArgs) -> Result<ExitCode, Error> {
             .filter(|e| e.criterion == c)
             .collect();
         let violations = of.iter().filter(|e| e.violation).count();
-        note!(
+        out.notes.push(format!(
             "criteria: {}: {} {}, {} {}",
             c.name(),
             of.len(),
             crate::report::plural(of.len(), "exceedance", "exceedances"),
             violations,
             crate::report::plural(violations, "violation", "violations"),
-        );
+        ));
     }
-    Ok(ExitCode::from(if eval.any_violation() {
-        EXIT_FAILURE
-    } else {
-        EXIT_OK
-    }))
+    Ok((out, eval.any_violation()))
 }
 
 #[cfg(test)]

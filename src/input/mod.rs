@@ -553,6 +553,56 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
         let rows = csv::parse_rows(path, &text, &Units::default())?;
         (path.to_path_buf(), rows, Settings::default(), Vec::new())
     };
+    let name = match file::is_stdin(path) {
+        true => "stdin".to_string(),
+        false => path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "track".to_string()),
+    };
+    track_input(
+        name,
+        path,
+        points_path,
+        rows,
+        settings,
+        &locations,
+        overrides,
+    )
+}
+
+/// A segment table held in memory as CSV text (a DataFrame's rows, say),
+/// read as a CSV file called `label` would be and named `name`: errors name
+/// `label` with the line and field of the text.
+pub fn read_table_text(
+    label: &Path,
+    name: &str,
+    text: &str,
+    overrides: &SettingsOverride,
+) -> Result<TrackInput, Error> {
+    let rows = csv::parse_rows(label, text, &Units::default())?;
+    track_input(
+        name.to_string(),
+        label,
+        label.to_path_buf(),
+        rows,
+        Settings::default(),
+        &[],
+        overrides,
+    )
+}
+
+/// The track input of rows read from `path`: overrides applied, settings and
+/// rows validated, the alignment laid out.
+fn track_input(
+    name: String,
+    path: &Path,
+    points_path: PathBuf,
+    rows: Vec<TableRow>,
+    settings: Settings,
+    locations: &[(&'static str, u64, u64)],
+    overrides: &SettingsOverride,
+) -> Result<TrackInput, Error> {
     let settings = overrides.apply(settings);
     if let Err((name, message)) = validate::check_settings(&settings) {
         // A value from the file is located there; one from the command line is named as an option.
@@ -572,13 +622,6 @@ pub fn read_track(path: &Path, overrides: &SettingsOverride) -> Result<TrackInpu
     }
     validate::check_rows(&points_path, &rows, &settings)?;
     let alignment = table::alignment(&points_path, &rows, &settings)?;
-    let name = match file::is_stdin(path) {
-        true => "stdin".to_string(),
-        false => path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "track".to_string()),
-    };
     Ok(TrackInput {
         name,
         path: path.to_path_buf(),

@@ -11,6 +11,7 @@
 //! - [`criteria`]: Nadal, Weinstock, 50 ms time-duration and FRA 5 ft
 //!   distance criteria over measured L and V.
 //! - [`timeseries`]: reading measured series from CSV.
+//! - [`table`]: the tables the L/V commands write, as values.
 //!
 //! Angles are radians throughout the library; the command line takes degrees.
 
@@ -19,4 +20,5 @@ pub mod criteria;
 pub mod estimate;
 pub mod inverse;
 pub mod nadal;
+pub mod table;
 pub mod timeseries;

@@ -125,6 +125,76 @@ pub fn push_joint_row(text: &mut Vec<u8>, j: &JointRow) {
     text.push(b'\n');
 }
 
+/// A column of the joints report, as in-process callers (the Python
+/// package) take it: the values the CSV holds, undefined as NaN or `None`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JointValues {
+    /// An integer column (`joint`).
+    Index(Vec<usize>),
+    /// A number column ([`crate::columns::as_written`]: NaN where the field is empty).
+    Number(Vec<f64>),
+    /// A text column (`left_kind`, `right_kind`, `changed`), `None` where empty.
+    Text(Vec<Option<String>>),
+}
+
+/// The joints report column by column, in [`joint_header`] order.
+pub fn joint_columns(joints: &[JointRow]) -> Vec<(String, JointValues)> {
+    use crate::columns::as_written;
+    let number = |f: &dyn Fn(&JointRow) -> Option<f64>| {
+        JointValues::Number(
+            joints
+                .iter()
+                .map(|j| f(j).map_or(f64::NAN, as_written))
+                .collect(),
+        )
+    };
+    let text = |f: &dyn Fn(&JointRow) -> Option<String>| {
+        JointValues::Text(
+            joints
+                .iter()
+                .map(|j| f(j).filter(|t| !t.is_empty()))
+                .collect(),
+        )
+    };
+    let mut columns = vec![
+        (
+            "joint".to_string(),
+            JointValues::Index(joints.iter().map(|j| j.index).collect()),
+        ),
+        ("s".to_string(), number(&|j| Some(j.s))),
+        (
+            "left_kind".to_string(),
+            text(&|j| Some(j.left_kind.name().to_string())),
+        ),
+        (
+            "right_kind".to_string(),
+            text(&|j| Some(j.right_kind.name().to_string())),
+        ),
+    ];
+    for (q, quantity) in QUANTITIES.iter().enumerate() {
+        for (side, side_name) in SIDES.iter().enumerate() {
+            columns.push((
+                format!("{}_{side_name}", quantity.name),
+                number(&|j| j.values[q][side]),
+            ));
+        }
+    }
+    columns.push(("station".to_string(), number(&|j| j.station)));
+    columns.push((
+        "changed".to_string(),
+        text(&|j| j.changed.map(|c| c.name())),
+    ));
+    columns.push((
+        "closure_position".to_string(),
+        number(&|j| j.closure.map(|c| c[0])),
+    ));
+    columns.push((
+        "closure_direction".to_string(),
+        number(&|j| j.closure.map(|c| c[1])),
+    ));
+    columns
+}
+
 /// Writes the discontinuity report.
 pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<WriteStats> {
     let header = joint_header();
@@ -597,6 +667,12 @@ pub fn read_joints(path: &Path) -> Result<Vec<JointRow>, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn joint_columns_follow_the_header() {
+        let names: Vec<String> = joint_columns(&[]).into_iter().map(|(n, _)| n).collect();
+        assert_eq!(names.join(","), joint_header());
+    }
 
     #[test]
     fn headers_are_told_apart() {
