@@ -1,0 +1,497 @@
+//! `trackprep._native`: the trackprep library called in-process from Python.
+//!
+//! This layer only converts: arguments in, columns out. Columns cross as
+//! NumPy arrays that take over the Rust vectors (no copy, no per-element
+//! Python object); the Python package (`trackprep/__init__.py`) wraps them
+//! in DataFrames. Errors become `trackprep.TrackError` with the message the
+//! command line prints.
+
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+
+use trackprep::build::{BuiltColumns, Format, OutputOptions};
+use trackprep::cli::lv::{ClimbArgs, CriteriaArgs, LvArgs};
+use trackprep::columns::{ColumnType, NODE_COLUMNS};
+use trackprep::geometry::SegmentKind;
+use trackprep::input::{SettingsOverride, TrackInput};
+use trackprep::lv::nadal as limits;
+use trackprep::lv::nadal::FrictionSense;
+use trackprep::lv::table::{Cell, Table};
+use trackprep::output::csv::{joint_columns, JointValues};
+use trackprep::output::mcap::Compression;
+use trackprep::Error;
+
+/// The segment kinds in the order of the codes of the `kind` column.
+const KINDS: [SegmentKind; 3] = [
+    SegmentKind::Tangent,
+    SegmentKind::Spiral,
+    SegmentKind::Curve,
+];
+
+/// `error` as a `trackprep.TrackError`: the command line's message, with
+/// the file, line and column where the error has them.
+fn track_error(py: Python<'_>, error: Error) -> PyErr {
+    let (file, line, column) = match &error {
+        Error::Input(e) => (
+            Some(e.file.display().to_string()),
+            (e.line > 0).then_some(e.line),
+            (e.column > 0).then_some(e.column),
+        ),
+        Error::Io { path, .. } => (Some(path.display().to_string()), None, None),
+        _ => (None, None, None),
+    };
+    let message = error.to_string();
+    let made = py
+        .import("trackprep._error")
+        .and_then(|m| m.getattr("TrackError"))
+        .and_then(|class| class.call1((message.clone(), file, line, column)));
+    match made {
+        Ok(instance) => PyErr::from_value(instance),
+        Err(e) => e,
+    }
+}
+
+/// A value of a command-line enumeration, by its command-line name.
+fn choice<T: ValueEnum>(py: Python<'_>, option: &str, value: Option<&str>) -> PyResult<Option<T>> {
+    let Some(value) = value else {
+        return Ok(None);
+    };
+    T::from_str(value, false).map(Some).map_err(|_| {
+        let names: Vec<String> = T::value_variants()
+            .iter()
+            .filter_map(|v| v.to_possible_value().map(|p| p.get_name().to_string()))
+            .collect();
+        track_error(
+            py,
+            Error::Usage(format!(
+                "{option} `{value}`: expected one of {}",
+                names.join(", ")
+            )),
+        )
+    })
+}
+
+/// A track read by `build`, kept to write its files.
+#[pyclass(frozen, module = "trackprep._native")]
+struct TrackHandle {
+    input: TrackInput,
+}
+
+/// The node columns of a built track: `(name, array)` pairs in file order;
+/// `kind` as `uint8` codes into `("tangent", "spiral", "curve")`.
+fn node_arrays<'py>(py: Python<'py>, built: &mut BuiltColumns) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    let mut values = std::mem::take(&mut built.nodes.values).into_iter();
+    for column in &NODE_COLUMNS {
+        let array = match column.kind {
+            ColumnType::Number | ColumnType::Optional => values
+                .next()
+                .expect("one vector per numeric column")
+                .into_pyarray(py)
+                .into_any(),
+            ColumnType::Segment => std::mem::take(&mut built.nodes.segment)
+                .into_iter()
+                .map(|s| s as i64)
+                .collect::<Vec<i64>>()
+                .into_pyarray(py)
+                .into_any(),
+            ColumnType::Kind => std::mem::take(&mut built.nodes.kind)
+                .into_iter()
+                .map(|k| KINDS.iter().position(|&x| x == k).unwrap_or(0) as u8)
+                .collect::<Vec<u8>>()
+                .into_pyarray(py)
+                .into_any(),
+        };
+        list.append((column.name, array))?;
+    }
+    Ok(list)
+}
+
+/// The joints report as `(name, values)` pairs: arrays for numbers, lists
+/// of `str | None` for words.
+fn joint_arrays<'py>(py: Python<'py>, built: &BuiltColumns) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for (name, values) in joint_columns(&built.joints) {
+        let values = match values {
+            JointValues::Index(v) => v
+                .into_iter()
+                .map(|i| i as i64)
+                .collect::<Vec<i64>>()
+                .into_pyarray(py)
+                .into_any(),
+            JointValues::Number(v) => v.into_pyarray(py).into_any(),
+            JointValues::Text(v) => PyList::new(py, v)?.into_any(),
+        };
+        list.append((name, values))?;
+    }
+    Ok(list)
+}
+
+/// Reads a track source and builds every track of it.
+///
+/// `path` names a file (CSV, TOML, IFC, LandXML); otherwise `text` holds a
+/// segment table as CSV, labelled `label` in messages and named `name`.
+/// Returns one tuple per track: (handle, name, segments, length [m],
+/// warnings, node columns, joint columns).
+#[pyfunction]
+#[pyo3(signature = (path=None, text=None, label="DataFrame", name="dataframe", spacing=None,
+    cant_base=None, gravity=None, bank_formula=None, bank_interpolation=None,
+    stationing=None, alignment=None))]
+#[allow(clippy::too_many_arguments)]
+fn build<'py>(
+    py: Python<'py>,
+    path: Option<PathBuf>,
+    text: Option<String>,
+    label: &str,
+    name: &str,
+    spacing: Option<f64>,
+    cant_base: Option<f64>,
+    gravity: Option<f64>,
+    bank_formula: Option<&str>,
+    bank_interpolation: Option<&str>,
+    stationing: Option<&str>,
+    alignment: Option<String>,
+) -> PyResult<Bound<'py, PyList>> {
+    let overrides = SettingsOverride {
+        spacing,
+        cant_base,
+        gravity,
+        bank_formula: choice(py, "bank_formula", bank_formula)?,
+        bank_interpolation: choice(py, "bank_interpolation", bank_interpolation)?,
+        stationing: choice(py, "stationing", stationing)?,
+    };
+    let label = label.to_string();
+    let name = name.to_string();
+    // The work runs without the interpreter lock: other Python threads go on.
+    let built: Result<Vec<(TrackInput, BuiltColumns)>, Error> = py.detach(move || {
+        let inputs = match (path, text) {
+            (Some(path), _) => {
+                trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?.0
+            }
+            (None, Some(text)) => {
+                if alignment.is_some() {
+                    return Err(Error::Usage(
+                        "alignment applies to IFC and LandXML files; a DataFrame is a segment table"
+                            .into(),
+                    ));
+                }
+                vec![trackprep::input::read_table_text(
+                    Path::new(&label),
+                    &name,
+                    &text,
+                    &overrides,
+                )?]
+            }
+            (None, None) => return Err(Error::Usage("build needs a path or a table".into())),
+        };
+        Ok(inputs
+            .into_iter()
+            .map(|input| {
+                let columns = trackprep::build::build_columns(&input);
+                (input, columns)
+            })
+            .collect())
+    });
+    let built = built.map_err(|e| track_error(py, e))?;
+    let list = PyList::empty(py);
+    for (input, mut columns) in built {
+        let nodes = node_arrays(py, &mut columns)?;
+        let joints = joint_arrays(py, &columns)?;
+        let name = input.name.clone();
+        let handle = Py::new(py, TrackHandle { input })?;
+        list.append((
+            handle,
+            name,
+            columns.segments,
+            columns.length,
+            columns.warnings,
+            nodes,
+            joints,
+        ))?;
+    }
+    Ok(list)
+}
+
+/// Writes the files of `tracks` into `out_dir` as the command line's
+/// `build` does (one output set: all files or none); returns their paths.
+#[pyfunction]
+#[pyo3(signature = (tracks, out_dir, formats, compression="zstd"))]
+fn write(
+    py: Python<'_>,
+    tracks: Vec<Py<TrackHandle>>,
+    out_dir: PathBuf,
+    formats: Vec<String>,
+    compression: &str,
+) -> PyResult<Vec<String>> {
+    let mut parsed = Vec::with_capacity(formats.len());
+    for f in &formats {
+        let format: Format = choice(py, "formats", Some(f))?.expect("a value was given");
+        if !parsed.contains(&format) {
+            parsed.push(format);
+        }
+    }
+    let output = OutputOptions {
+        formats: parsed,
+        compression: choice::<Compression>(py, "compression", Some(compression))?
+            .expect("a value was given"),
+    };
+    let inputs: Vec<TrackInput> = tracks.iter().map(|t| t.get().input.clone()).collect();
+    let outcomes = py
+        .detach(|| trackprep::build::build_inputs(inputs, Some(&out_dir), &output, &|_| {}))
+        .map_err(|e| track_error(py, e))?;
+    Ok(outcomes
+        .iter()
+        .flat_map(|o| o.written.iter().map(|p| p.display().to_string()))
+        .collect())
+}
+
+/// Nadal's limit (tan α − μ)/(1 + μ tan α) (P2-12), α in degrees.
+#[pyfunction]
+fn nadal(py: Python<'_>, flange_angle: f64, mu: f64) -> PyResult<f64> {
+    let alpha = flange_angle.to_radians();
+    limits::check_flange_and_friction(alpha, mu).map_err(|e| track_error(py, e))?;
+    Ok(limits::nadal_limit(alpha, mu))
+}
+
+/// The climb-equation coefficients (c_L, c_V) (P2-11), α in degrees.
+#[pyfunction]
+fn coefficients(py: Python<'_>, flange_angle: f64, mu: f64) -> PyResult<(f64, f64)> {
+    let alpha = flange_angle.to_radians();
+    limits::check_flange_and_friction(alpha, mu).map_err(|e| track_error(py, e))?;
+    let c = limits::climb_coefficients(alpha, mu);
+    Ok((c.c_l, c.c_v))
+}
+
+/// The friction-direction angle γ_c [degrees] of a climb velocity and a
+/// forward velocity [m/s] (P2-29).
+#[pyfunction]
+fn gamma_c(py: Python<'_>, climb_velocity: f64, speed: f64) -> PyResult<f64> {
+    limits::gamma_c(climb_velocity, speed)
+        .map(f64::to_degrees)
+        .map_err(|e| track_error(py, e))
+}
+
+/// The spatial L/V limit (P2-33), angles in degrees; `None` where no finite
+/// limit exists (friction lock).
+#[pyfunction]
+#[pyo3(signature = (flange_angle, mu, gamma_c, friction_sense="nadal"))]
+fn spatial(
+    py: Python<'_>,
+    flange_angle: f64,
+    mu: f64,
+    gamma_c: f64,
+    friction_sense: &str,
+) -> PyResult<Option<f64>> {
+    let sense: trackprep::cli::lv::FrictionSenseArg =
+        choice(py, "friction_sense", Some(friction_sense))?.expect("a value was given");
+    let alpha = flange_angle.to_radians();
+    limits::check_flange_and_friction(alpha, mu).map_err(|e| track_error(py, e))?;
+    let gamma = trackprep::cli::lv::check_gamma(gamma_c).map_err(|e| track_error(py, e))?;
+    Ok(limits::spatial_limit(
+        alpha,
+        mu,
+        gamma,
+        FrictionSense::from(sense),
+    ))
+}
+
+/// A table as (names, columns, notes): arrays of float64 (NaN where
+/// undefined) or bool, lists of str.
+fn table_out<'py>(py: Python<'py>, table: Table) -> PyResult<Bound<'py, PyAny>> {
+    let columns = PyList::empty(py);
+    for k in 0..table.names.len() {
+        let cells = table.rows.iter().map(|r| &r[k]);
+        let column = match table.rows.first().map(|r| &r[k]) {
+            Some(Cell::Text(_)) => PyList::new(
+                py,
+                cells.map(|c| match c {
+                    Cell::Text(t) => *t,
+                    _ => "",
+                }),
+            )?
+            .into_any(),
+            Some(Cell::Flag(_)) => cells
+                .map(|c| matches!(c, Cell::Flag(true)))
+                .collect::<Vec<bool>>()
+                .into_pyarray(py)
+                .into_any(),
+            _ => cells
+                .map(|c| match c {
+                    Cell::Number(Some(x)) => trackprep::columns::as_written(*x),
+                    _ => f64::NAN,
+                })
+                .collect::<Vec<f64>>()
+                .into_pyarray(py)
+                .into_any(),
+        };
+        columns.append(column)?;
+    }
+    Ok((table.names, columns, table.notes)
+        .into_pyobject(py)?
+        .into_any())
+}
+
+/// `trackprep lv --sweep`: ranges as the command line takes them
+/// (`"60:80:1"` or one value).
+#[pyfunction]
+#[pyo3(signature = (flange_angle, mu, speed=None, climb_velocity=None, flange_height=None,
+    climb_time=None, friction_sense="nadal"))]
+#[allow(clippy::too_many_arguments)]
+fn sweep<'py>(
+    py: Python<'py>,
+    flange_angle: String,
+    mu: String,
+    speed: Option<String>,
+    climb_velocity: Option<f64>,
+    flange_height: Option<f64>,
+    climb_time: Option<f64>,
+    friction_sense: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let args = LvArgs {
+        flange_angle,
+        mu,
+        speed,
+        climb_velocity,
+        flange_height,
+        climb_time,
+        gamma_c: None,
+        friction_sense: choice(py, "friction_sense", Some(friction_sense))?
+            .expect("a value was given"),
+        sweep: true,
+        out: None,
+    };
+    let table = py
+        .detach(|| trackprep::cli::lv::sweep_table(&args))
+        .map_err(|e| track_error(py, e))?;
+    table_out(py, table)
+}
+
+/// `trackprep climb`: the prescribed climb, or with `accelerations` (a
+/// path, or CSV text labelled `accelerations_label`) the estimate.
+#[pyfunction]
+#[pyo3(signature = (flange_angle, speed, flange_height, mu=0.5, radius=None, track=None,
+    station=None, bank_angle=0.0, contact_offset=0.0, climb_time=None, profile="cubic",
+    wheel_load=None, wheel_mass=None, steps=100, accelerations=None, accelerations_text=None,
+    friction_sense="nadal"))]
+#[allow(clippy::too_many_arguments)]
+fn climb<'py>(
+    py: Python<'py>,
+    flange_angle: f64,
+    speed: f64,
+    flange_height: f64,
+    mu: f64,
+    radius: Option<f64>,
+    track: Option<PathBuf>,
+    station: Option<f64>,
+    bank_angle: f64,
+    contact_offset: f64,
+    climb_time: Option<f64>,
+    profile: &str,
+    wheel_load: Option<f64>,
+    wheel_mass: Option<f64>,
+    steps: usize,
+    accelerations: Option<PathBuf>,
+    accelerations_text: Option<String>,
+    friction_sense: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    if radius.is_some() && track.is_some() {
+        return Err(track_error(
+            py,
+            Error::Usage("give radius or track, not both".into()),
+        ));
+    }
+    if track.is_some() != station.is_some() {
+        return Err(track_error(
+            py,
+            Error::Usage("track and station go together: give both or neither".into()),
+        ));
+    }
+    let args = ClimbArgs {
+        flange_angle,
+        mu,
+        speed,
+        radius,
+        track,
+        station,
+        bank_angle,
+        contact_offset,
+        flange_height,
+        climb_time,
+        profile: choice(py, "profile", Some(profile))?.expect("a value was given"),
+        wheel_load,
+        wheel_mass,
+        steps,
+        accelerations,
+        friction_sense: choice(py, "friction_sense", Some(friction_sense))?
+            .expect("a value was given"),
+        out: None,
+    };
+    let table = py
+        .detach(|| trackprep::cli::lv::climb_table(&args, accelerations_text.as_deref()))
+        .map_err(|e| track_error(py, e))?;
+    table_out(py, table)
+}
+
+/// `trackprep criteria`: the exceedances of measured L and V (a path, or CSV
+/// text labelled `measured`). Returns the table and whether any exceedance
+/// is a violation.
+#[pyfunction]
+#[pyo3(signature = (measured, flange_angle, mu=0.5, speed=None, axle_sum_limit=1.5,
+    aar_limit=1.0, aar_duration=0.05, jnr_limit=0.8, jnr_constant=0.04, fra_distance=1.524,
+    measured_text=None))]
+#[allow(clippy::too_many_arguments)]
+fn criteria<'py>(
+    py: Python<'py>,
+    measured: PathBuf,
+    flange_angle: f64,
+    mu: f64,
+    speed: Option<f64>,
+    axle_sum_limit: f64,
+    aar_limit: f64,
+    aar_duration: f64,
+    jnr_limit: f64,
+    jnr_constant: f64,
+    fra_distance: f64,
+    measured_text: Option<String>,
+) -> PyResult<(Bound<'py, PyAny>, bool)> {
+    let args = CriteriaArgs {
+        input: measured,
+        flange_angle,
+        mu,
+        speed,
+        axle_sum_limit,
+        aar_limit,
+        aar_duration,
+        jnr_limit,
+        jnr_constant,
+        fra_distance,
+        out: None,
+    };
+    let (table, violation) = py
+        .detach(|| trackprep::cli::lv::criteria_table(&args, measured_text.as_deref()))
+        .map_err(|e| track_error(py, e))?;
+    Ok((table_out(py, table)?, violation))
+}
+
+/// The node columns' units and descriptions, in file order: (name, unit, description).
+#[pyfunction]
+fn node_column_info() -> Vec<(&'static str, &'static str, &'static str)> {
+    NODE_COLUMNS
+        .iter()
+        .map(|c| (c.name, c.unit, c.description))
+        .collect()
+}
+
+/// The trackprep library called in-process.
+#[pymodule]
+mod _native {
+    #[pymodule_export]
+    use super::{
+        build, climb, coefficients, criteria, gamma_c, nadal, node_column_info, spatial, sweep,
+        write, TrackHandle,
+    };
+}

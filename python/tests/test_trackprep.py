@@ -1,0 +1,266 @@
+"""The Python package against the command line built from the same tree.
+
+Run by python/run-tests.sh, which sets TRACKPREP_BIN (the CLI) and
+TRACKPREP_DATA (the repository's data/ folder).
+"""
+
+import io
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import polars as pl
+import pytest
+
+import trackprep
+
+BIN = os.environ.get("TRACKPREP_BIN", "trackprep")
+DATA = Path(os.environ.get("TRACKPREP_DATA", Path(__file__).resolve().parents[2] / "data"))
+TESTS = DATA.parent / "tests" / "data"
+
+# The reference tracks: the paper's Table 1 in SI and US units, the design
+# check's 160 km/h line, the diff and survey examples, an alignment file.
+REFERENCE_TRACKS = [
+    DATA / "table1.toml",
+    DATA / "table1.csv",
+    DATA / "table1_us.toml",
+    DATA / "check" / "line_160.toml",
+    DATA / "diff" / "table1_longer_spiral.toml",
+    DATA / "surveys" / "si.csv",
+    DATA / "car" / "line_a.csv",
+    TESTS / "landxml" / "geoviite_clothoids_excerpt.xml",
+]
+
+
+def cli(*args, check=True):
+    return subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, check=check)
+
+
+def read_cli_csv(path):
+    # The files hold shortest round-trip digits, which pandas reads back exactly (compared bit for bit below).
+    return pd.read_csv(path, keep_default_na=False, na_values=[""])
+
+
+def assert_same_numbers(ours, theirs, what):
+    ours = np.asarray(ours, dtype=np.float64)
+    theirs = np.asarray(theirs, dtype=np.float64)
+    assert ours.shape == theirs.shape, what
+    same_nan = np.isnan(ours) == np.isnan(theirs)
+    assert same_nan.all(), f"{what}: undefined at different rows"
+    # Bit for bit: the integer views of the defined values agree.
+    defined = ~np.isnan(ours)
+    bad = ours[defined].view(np.int64) != theirs[defined].view(np.int64)
+    assert not bad.any(), f"{what}: {ours[defined][bad][:3]} != {theirs[defined][bad][:3]}"
+
+
+def assert_frame_equals_csv(frame, csv_path):
+    expected = read_cli_csv(csv_path)
+    assert list(frame.columns) == list(expected.columns)
+    assert len(frame) == len(expected)
+    for name in expected.columns:
+        ours, theirs = frame[name], expected[name]
+        if name in ("kind", "left_kind", "right_kind", "changed"):
+            assert [None if pd.isna(v) else str(v) for v in ours] == [
+                None if pd.isna(v) else str(v) for v in theirs
+            ], name
+        elif name in ("segment", "joint"):
+            assert ours.dtype == np.int64, name
+            assert (ours.to_numpy() == theirs.to_numpy()).all(), name
+        else:
+            assert_same_numbers(ours, theirs, name)
+
+
+def cli_build(path, out, *options):
+    cli("build", path, "--out", out, "-q", *options)
+    return out
+
+
+@pytest.mark.filterwarnings("ignore::trackprep.TrackWarning")
+@pytest.mark.parametrize("path", REFERENCE_TRACKS, ids=lambda p: p.name)
+def test_nodes_and_joints_equal_the_cli_csv_bit_for_bit(path, tmp_path):
+    cli_build(path, tmp_path)
+    built = trackprep.build(path)
+    for name, track in built.alignments.items():
+        assert_frame_equals_csv(track.nodes, tmp_path / f"{name}.nodes.csv")
+        assert_frame_equals_csv(track.joints, tmp_path / f"{name}.joints.csv")
+
+
+def test_options_are_those_of_the_command_line(tmp_path):
+    path = DATA / "table1.toml"
+    cli_build(path, tmp_path, "--spacing", "0.25", "--cant-base", "1.5", "--bank-formula", "atan",
+              "--bank-interpolation", "cant", "--stationing", "horizontal")
+    t = trackprep.build(path, spacing=0.25, cant_base=1.5, bank_formula="atan",
+                        bank_interpolation="cant", stationing="horizontal")
+    assert t.node_count == len(read_cli_csv(tmp_path / "table1.nodes.csv")) > 300
+    assert_frame_equals_csv(t.nodes, tmp_path / "table1.nodes.csv")
+    assert_frame_equals_csv(t.joints, tmp_path / "table1.joints.csv")
+
+
+def test_write_gives_the_cli_files_byte_for_byte(tmp_path):
+    path = DATA / "table1.toml"
+    cli_build(path, tmp_path / "cli", "--format", "csv,mcap")
+    written = trackprep.build(path).write(tmp_path / "py", formats=("csv", "mcap"))
+    assert sorted(p.name for p in written) == ["table1.joints.csv", "table1.mcap", "table1.nodes.csv"]
+    for p in written:
+        assert p.read_bytes() == (tmp_path / "cli" / p.name).read_bytes(), p.name
+
+
+def test_a_dataframe_builds_the_track_its_table_file_builds(tmp_path):
+    table = pd.read_csv(DATA / "table1.csv", comment="#")
+    from_file = trackprep.build(DATA / "table1.csv")
+    from_pandas = trackprep.build(table)
+    from_polars = trackprep.build(pl.from_dict({c: table[c].to_numpy() for c in table.columns}))
+    for t in (from_pandas, from_polars):
+        assert t.name == "dataframe"
+        pd.testing.assert_frame_equal(t.nodes, from_file.nodes, check_exact=True)
+        pd.testing.assert_frame_equal(t.joints, from_file.joints, check_exact=True)
+
+
+def test_polars_frames_hold_the_same_values():
+    t = trackprep.build(DATA / "table1.toml")
+    nodes, joints = t.to_polars()
+    assert nodes.columns == list(t.nodes.columns)
+    assert nodes["kind"].dtype == pl.Enum(["tangent", "spiral", "curve"])
+    assert nodes["kind"].to_list() == t.nodes["kind"].astype(str).tolist()
+    assert_same_numbers(nodes["phi_frenet"].to_numpy(), t.nodes["phi_frenet"].to_numpy(), "phi_frenet")
+    assert_same_numbers(joints["tau_frenet_jump"].to_numpy(), t.joints["tau_frenet_jump"].to_numpy(), "tau")
+    assert joints["changed"].to_list() == t.joints["changed"].tolist()
+
+
+def test_an_alignment_file_gives_one_track_per_alignment(tmp_path):
+    path = DATA / "import" / "two_alignments.xml"
+    built = trackprep.build(path)
+    assert list(built.alignments) == ["two_alignments.Main_line", "two_alignments.Siding"]
+    with pytest.raises(trackprep.TrackError, match="2 alignments"):
+        built.nodes
+    one = trackprep.build(path, alignment="Siding")
+    cli_build(path, tmp_path, "--alignment", "Siding")
+    assert_frame_equals_csv(one.nodes, tmp_path / "two_alignments.nodes.csv")
+    written = built.write(tmp_path / "all")
+    assert len(written) == 4 and all(p.exists() for p in written)
+
+
+def test_errors_carry_the_cli_message_file_line_and_column(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("s,curvature,superelevation\n0,0,0\n10,x,0\n")
+    expected = cli("build", bad, "--out", tmp_path, check=False)
+    assert expected.returncode == 2
+    with pytest.raises(trackprep.TrackError) as caught:
+        trackprep.build(bad)
+    e = caught.value
+    assert isinstance(e, ValueError)
+    assert (e.file, e.line, e.column) == (str(bad), 3, 2)
+    assert str(e) in expected.stderr
+    frame = pd.DataFrame({"s": [0.0, 10.0], "curvature": [0.0, 0.0], "superelevation": [0.0, 2.0]})
+    with pytest.raises(trackprep.TrackError) as caught:
+        trackprep.build(frame)
+    assert caught.value.file == "DataFrame" and caught.value.line == 3
+    with pytest.raises(trackprep.TrackError, match="spacing"):
+        trackprep.build(DATA / "table1.toml", spacing=-1)
+    with pytest.raises(trackprep.TrackError, match="expected one of asin, atan"):
+        trackprep.build(DATA / "table1.toml", bank_formula="sine")
+    with pytest.raises(TypeError):
+        trackprep.build(42)
+
+
+def test_a_warning_of_the_cli_is_a_python_warning(tmp_path):
+    table = pd.DataFrame({"s": [0.0, 50.0, 100.0], "curvature": [0.002, 0.002, 0.002],
+                          "superelevation": [-0.05, -0.05, -0.05]})
+    with pytest.warns(trackprep.TrackWarning, match="oppos"):
+        t = trackprep.build(table)
+    assert t.warnings
+
+
+def test_nadal_and_the_spatial_limit_follow_their_formulas():
+    a, mu = math.radians(72), 0.5
+    assert round(trackprep.lv.nadal(72, 0.5), 4) == 1.0153
+    assert trackprep.lv.nadal(72, 0.5) == pytest.approx((math.tan(a) - mu) / (1 + mu * math.tan(a)), rel=1e-15)
+    c_l, c_v = trackprep.lv.coefficients(72, 0.5)
+    assert c_v / c_l == pytest.approx(trackprep.lv.nadal(72, 0.5), rel=1e-15)
+    assert trackprep.lv.spatial(72, 0.5, 90) == pytest.approx(trackprep.lv.nadal(72, 0.5), rel=1e-15)
+    g = math.radians(30)
+    assert trackprep.lv.spatial(72, 0.5, 30) == pytest.approx(
+        (math.tan(a) - mu * math.sin(g)) / (1 + mu * math.tan(a) * math.sin(g)), rel=1e-14)
+    assert trackprep.lv.spatial(80, 0.9, 90, friction_sense="opposing") is None
+    assert trackprep.lv.gamma_c(1.0, 1.0) == pytest.approx(45.0)
+    with pytest.raises(trackprep.TrackError):
+        trackprep.lv.nadal(95, 0.5)
+
+
+def read_stdout_csv(text):
+    return pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
+
+
+def assert_table_equals_csv(frame, expected):
+    assert list(frame.columns) == list(expected.columns)
+    assert len(frame) == len(expected) > 0
+    for name in expected.columns:
+        if frame[name].dtype == bool:
+            assert (frame[name].astype(int).to_numpy() == expected[name].to_numpy()).all(), name
+        elif frame[name].dtype == object:
+            assert frame[name].tolist() == expected[name].astype(str).tolist(), name
+        else:
+            assert_same_numbers(frame[name], expected[name], name)
+
+
+def test_the_lv_tables_equal_the_cli_tables():
+    sweep = trackprep.lv.sweep("60:80:5", (0.1, 0.5, 0.2), "0:20:10", climb_velocity=0.1)
+    expected = cli("lv", "--flange-angle", "60:80:5", "--mu", "0.1:0.5:0.2", "--speed", "0:20:10",
+                   "--climb-velocity", "0.1", "--sweep")
+    assert_table_equals_csv(sweep, read_stdout_csv(expected.stdout))
+
+    climb = trackprep.lv.climb(72, 20, 0.03, radius=150, climb_time=0.5, wheel_load=80000, wheel_mass=1200)
+    expected = cli("climb", "--flange-angle", "72", "--speed", "20", "--flange-height", "0.03", "--radius",
+                   "150", "--climb-time", "0.5", "--wheel-load", "80000", "--wheel-mass", "1200")
+    assert_table_equals_csv(climb, read_stdout_csv(expected.stdout))
+    assert any("largest L/V needed" in n for n in climb.attrs["notes"])
+
+    accelerations = DATA / "lv" / "wheel_accelerations.csv"
+    estimate = trackprep.lv.climb(72, 20, 0.045, radius=150, accelerations=accelerations)
+    expected = cli("climb", "--flange-angle", "72", "--speed", "20", "--flange-height", "0.045",
+                   "--radius", "150", "--accelerations", accelerations)
+    assert_table_equals_csv(estimate, read_stdout_csv(expected.stdout))
+    assert estimate["over_flange"].dtype == bool and estimate["over_flange"].any()
+    frame = pd.read_csv(accelerations, comment="#")
+    from_frame = trackprep.lv.climb(72, 20, 0.045, radius=150, accelerations=frame)
+    pd.testing.assert_frame_equal(from_frame, estimate, check_exact=True)
+
+    forces = DATA / "lv" / "wheel_forces.csv"
+    found = trackprep.lv.criteria(forces, 72)
+    expected = cli("criteria", forces, "--flange-angle", "72", check=False)
+    assert_table_equals_csv(found, read_stdout_csv(expected.stdout))
+    assert found.attrs["violation"] == (expected.returncode == 1) == found["violation"].any()
+
+
+def test_node_units_describe_every_column():
+    t = trackprep.build(DATA / "table1.toml")
+    assert list(trackprep.NODE_UNITS) == list(t.nodes.columns)
+    assert trackprep.NODE_UNITS["c_h"][0] == "1/m"
+    assert trackprep.NODE_UNITS["phi_frenet"][0] == "rad"
+
+
+def test_the_readme_examples_run(tmp_path, monkeypatch):
+    """Every ```python block of python/README.md, in order, in one namespace."""
+    import re
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", readme, flags=re.S)
+    assert len(blocks) >= 3
+    (tmp_path / "data").symlink_to(DATA)
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    for block in blocks:
+        exec(compile(block, "python/README.md", "exec"), namespace)
+    assert (tmp_path / "table1_bank_angles.png").stat().st_size > 10_000
+    assert namespace["t"].nodes.phi_frenet.min() == pytest.approx(-math.pi / 2)
+
+
+def test_the_package_ships_its_type_stubs_and_docstrings():
+    package = Path(trackprep.__file__).parent
+    assert (package / "py.typed").exists()
+    stubs = (package / "_native.pyi").read_text()
+    assert "def build(" in stubs and "def criteria(" in stubs
+    assert "[m]" in trackprep.build.__doc__ and "degrees" in trackprep.lv.nadal.__doc__

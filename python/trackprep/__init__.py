@@ -1,0 +1,267 @@
+"""trackprep: track preprocessing for railroad vehicle dynamics, in Python.
+
+The same Rust library as the ``trackprep`` command, called in-process::
+
+    import trackprep
+    t = trackprep.build("table1.toml")
+    t.nodes      # pandas DataFrame: the columns of table1.nodes.csv
+    t.joints     # pandas DataFrame: the columns of table1.joints.csv
+
+Units are SI (m, rad, 1/m, m/s) as in the files; the L/V functions of
+:mod:`trackprep.lv` take angles in degrees, as the command line does.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Union
+import warnings as _warnings
+
+import numpy as np
+import pandas as pd
+
+from . import _native
+from . import lv
+from ._error import TrackError
+
+__all__ = ["build", "Build", "Track", "Frames", "TrackError", "TrackWarning", "lv", "NODE_UNITS"]
+
+#: The values of the nodes' ``kind`` column, in the order of their codes.
+KINDS = ("tangent", "spiral", "curve")
+
+#: Unit and meaning of every node column, by name (as docs/columns in the CLI).
+NODE_UNITS: Dict[str, tuple] = {name: (unit, text) for name, unit, text in _native.node_column_info()}
+
+
+class TrackWarning(UserWarning):
+    """Something about a track the user should hear (the CLI's warnings)."""
+
+
+class Frames(NamedTuple):
+    """A track's two tables as polars DataFrames."""
+
+    nodes: Any
+    joints: Any
+
+
+Source = Union[str, "os.PathLike[str]", pd.DataFrame, Any]
+
+
+class Track:
+    """One built track: what ``trackprep build`` writes for one alignment.
+
+    Attributes:
+        name: the output name (``table1`` for ``table1.toml``; one per
+            alignment of an IFC or LandXML file).
+        segments: number of segments.
+        length: track length [m].
+        warnings: what the command line would print as warnings.
+    """
+
+    def __init__(self, handle, name, segments, length, warnings, node_columns, joint_columns):
+        self._handle = handle
+        self.name: str = name
+        self.segments: int = segments
+        self.length: float = length
+        self.warnings: List[str] = list(warnings)
+        self._node_columns = node_columns
+        self._joint_columns = joint_columns
+        self._nodes: Optional[pd.DataFrame] = None
+        self._joints: Optional[pd.DataFrame] = None
+
+    def __repr__(self) -> str:
+        return (
+            f"<trackprep.Track {self.name!r}: {self.segments} segments, "
+            f"{self.length:g} m, {self.node_count} nodes>"
+        )
+
+    @property
+    def node_count(self) -> int:
+        """Number of nodes."""
+        return len(self._node_columns[0][1])
+
+    @property
+    def nodes(self) -> pd.DataFrame:
+        """The nodes: the columns of ``<name>.nodes.csv``, in its order and
+        with its values (s, station, x, y, z [m]; psi, theta, phi_frenet,
+        phi_linear [rad]; c_h, c_v, kappa, tau_* [1/m]; balance speeds [m/s],
+        NaN where undefined; q_* the track frame's quaternion; ``segment``
+        int64; ``kind`` a categorical of tangent, spiral, curve).
+        See :data:`NODE_UNITS` for every column's unit and meaning."""
+        if self._nodes is None:
+            data = {}
+            for name, values in self._node_columns:
+                if name == "kind":
+                    values = pd.Categorical.from_codes(values, categories=list(KINDS))
+                data[name] = values
+            self._nodes = pd.DataFrame(data, copy=False)
+        return self._nodes
+
+    @property
+    def joints(self) -> pd.DataFrame:
+        """The discontinuity report: the columns of ``<name>.joints.csv``
+        (per quantity its ``_left``, ``_right`` and ``_jump``), NaN or None
+        where the CSV field is empty."""
+        if self._joints is None:
+            data = {}
+            for name, values in self._joint_columns:
+                data[name] = values if isinstance(values, np.ndarray) else pd.Series(values, dtype=object)
+            self._joints = pd.DataFrame(data)
+        return self._joints
+
+    def to_polars(self) -> Frames:
+        """The nodes and joints as polars DataFrames (``kind`` an Enum)."""
+        import polars as pl
+
+        nodes = {}
+        for name, values in self._node_columns:
+            if name == "kind":
+                kinds = pl.Series("kind", list(KINDS), dtype=pl.Enum(list(KINDS)))
+                nodes[name] = kinds.gather(values.astype(np.uint32))
+            else:
+                nodes[name] = pl.Series(name, values, nan_to_null=False)
+        joints = {}
+        for name, values in self._joint_columns:
+            if isinstance(values, np.ndarray):
+                joints[name] = pl.Series(name, values)
+            else:
+                joints[name] = pl.Series(name, values, dtype=pl.String)
+        return Frames(pl.DataFrame(nodes), pl.DataFrame(joints))
+
+    def write(self, out_dir: Union[str, "os.PathLike[str]"], formats: Sequence[str] = ("csv",), compression: str = "zstd") -> List[Path]:
+        """Writes the files ``trackprep build`` writes: ``<name>.nodes.csv``
+        and ``<name>.joints.csv`` for ``"csv"``, ``<name>.mcap`` for
+        ``"mcap"`` (chunks compressed with ``"zstd"``, ``"lz4"`` or
+        ``"none"``). All files are written whole or none is; returns their paths."""
+        return _write([self._handle], out_dir, formats, compression)
+
+
+class Build:
+    """What :func:`build` returns: the tracks of one source.
+
+    A segment table (CSV, TOML or DataFrame) gives one track; an IFC or
+    LandXML file one per alignment, all in :attr:`alignments`. Where there is
+    one track, ``.nodes``, ``.joints``, ``.to_polars()`` and the other
+    attributes of :class:`Track` are its own.
+    """
+
+    def __init__(self, tracks: List[Track], source: str):
+        self._tracks = tracks
+        self._source = source
+        #: The tracks by output name, in file order.
+        self.alignments: Dict[str, Track] = {t.name: t for t in tracks}
+
+    def __repr__(self) -> str:
+        names = ", ".join(self.alignments)
+        return f"<trackprep.Build of {self._source}: {names}>"
+
+    def _only(self) -> Track:
+        if len(self._tracks) != 1:
+            raise TrackError(
+                f"{self._source} has {len(self._tracks)} alignments ({', '.join(self.alignments)}): "
+                "take one from .alignments[name], or build(..., alignment=NAME)"
+            )
+        return self._tracks[0]
+
+    def __getattr__(self, attribute: str):
+        if attribute.startswith("_"):
+            raise AttributeError(attribute)
+        return getattr(self._only(), attribute)
+
+    @property
+    def nodes(self) -> pd.DataFrame:
+        """The only track's nodes (see :attr:`Track.nodes`)."""
+        return self._only().nodes
+
+    @property
+    def joints(self) -> pd.DataFrame:
+        """The only track's joints report (see :attr:`Track.joints`)."""
+        return self._only().joints
+
+    def to_polars(self) -> Frames:
+        """The only track's nodes and joints as polars DataFrames."""
+        return self._only().to_polars()
+
+    def write(self, out_dir: Union[str, "os.PathLike[str]"], formats: Sequence[str] = ("csv",), compression: str = "zstd") -> List[Path]:
+        """Writes the files of every track, as ``trackprep build`` does for
+        the whole source: all or none. Returns their paths."""
+        return _write([t._handle for t in self._tracks], out_dir, formats, compression)
+
+
+def _write(handles, out_dir, formats, compression) -> List[Path]:
+    if isinstance(formats, str):
+        formats = [formats]
+    return [Path(p) for p in _native.write(handles, os.fspath(out_dir), list(formats), compression)]
+
+
+def _table_csv(frame: Any) -> Optional[str]:
+    """A pandas or polars DataFrame as CSV text (None for anything else)."""
+    if isinstance(frame, pd.DataFrame):
+        return frame.to_csv(index=False)
+    if type(frame).__module__.split(".")[0] == "polars" and hasattr(frame, "write_csv"):
+        return frame.write_csv()
+    return None
+
+
+def build(
+    source: Source,
+    *,
+    spacing: Optional[float] = None,
+    cant_base: Optional[float] = None,
+    gravity: Optional[float] = None,
+    bank_formula: Optional[str] = None,
+    bank_interpolation: Optional[str] = None,
+    stationing: Optional[str] = None,
+    alignment: Optional[str] = None,
+) -> Build:
+    """Builds a track and meshes it into nodal frames, as ``trackprep build``.
+
+    Args:
+        source: a path (segment-table CSV, TOML track file, IFC 4.3 or
+            LandXML), or a pandas or polars DataFrame with the segment
+            table's columns (``s``, ``curvature``, ``superelevation``, and
+            the optional ones of the CSV table). Errors in a DataFrame name
+            the line of its CSV form: row index + 2.
+        spacing: largest node spacing [m] (``--spacing``).
+        cant_base: cant base B [m] (``--cant-base``).
+        gravity: g [m/s²] (``--gravity``).
+        bank_formula: ``"asin"`` or ``"atan"`` (``--bank-formula``).
+        bank_interpolation: ``"angle"`` or ``"cant"`` (``--bank-interpolation``).
+        stationing: ``"arc"`` or ``"horizontal"`` (``--stationing``).
+        alignment: of an IFC or LandXML file, build only this alignment.
+
+    Returns:
+        A :class:`Build`; ``.nodes`` and ``.joints`` are pandas DataFrames
+        equal to the CLI's CSV files.
+
+    Raises:
+        TrackError: the input or an argument is not usable (a ValueError,
+            with the CLI's message and ``file``, ``line``, ``column``).
+    """
+    options = dict(
+        spacing=spacing,
+        cant_base=cant_base,
+        gravity=gravity,
+        bank_formula=bank_formula,
+        bank_interpolation=bank_interpolation,
+        stationing=stationing,
+        alignment=alignment,
+    )
+    text = _table_csv(source)
+    if text is not None:
+        built = _native.build(text=text, **options)
+        label = "DataFrame"
+    elif isinstance(source, (str, os.PathLike)):
+        built = _native.build(path=os.fspath(source), **options)
+        label = os.fspath(source)
+    else:
+        raise TypeError(f"build() takes a path or a pandas or polars DataFrame, not {type(source).__name__}")
+    tracks = [Track(*t) for t in built]
+    for t in tracks:
+        # One warning per track: a long line can have hundreds, all in .warnings.
+        if t.warnings:
+            more = len(t.warnings) - 1
+            tail = f" (and {more} more in .warnings)" if more else ""
+            _warnings.warn(f"{t.name}: {t.warnings[0]}{tail}", TrackWarning, stacklevel=2)
+    return Build(tracks, label)
