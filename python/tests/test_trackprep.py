@@ -264,3 +264,19 @@ def test_the_package_ships_its_type_stubs_and_docstrings():
     stubs = (package / "_native.pyi").read_text()
     assert "def build(" in stubs and "def criteria(" in stubs
     assert "[m]" in trackprep.build.__doc__ and "degrees" in trackprep.lv.nadal.__doc__
+
+
+def test_a_dataframe_loses_no_digit(tmp_path):
+    """Values with all 17 significant digits build the same track from a
+    DataFrame (pandas or polars) as from a CSV file holding their repr."""
+    s = [0.0, 100.0 / 3.0, 70.123456789012345, 1e2 + 2.0 ** -40]
+    curvature = [0.0, 1.0 / 700.0, 1.0 / 700.0, 0.0]
+    superelevation = [0.0, 0.1 / 3.0, 0.1 / 3.0, 0.0]
+    path = tmp_path / "digits.csv"
+    lines = ["s,curvature,superelevation"] + [",".join(map(repr, row)) for row in zip(s, curvature, superelevation)]
+    path.write_text("\n".join(lines) + "\n")
+    from_file = trackprep.build(path)
+    frame = pd.DataFrame({"s": s, "curvature": curvature, "superelevation": superelevation})
+    for t in (trackprep.build(frame), trackprep.build(pl.DataFrame(frame.to_dict("list")))):
+        pd.testing.assert_frame_equal(t.nodes, from_file.nodes, check_exact=True)
+        pd.testing.assert_frame_equal(t.joints, from_file.joints, check_exact=True)
