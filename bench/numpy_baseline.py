@@ -3,11 +3,16 @@ a user would otherwise write. Same mesh rules and formulas (SPEC sections 2-4),
 positions by 6-point Gauss-Legendre per node interval and a cumulative sum.
 
     python3 bench/numpy_baseline.py TABLE.csv --spacing 0.1 --out nodes.csv
+    python3 bench/numpy_baseline.py TABLE.csv --spacing 0.1 --out nodes.parquet --writer polars-parquet
 
-Prints the wall time of the whole job (read, compute, write).
+Prints the wall time of the whole job (read, compute, write, and an fsync of
+the file, as trackprep syncs its outputs). `--writer polars-csv` and
+`polars-parquet` write with polars' multi-threaded writers instead of
+pandas (the strongest Python peer).
 """
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -39,6 +44,7 @@ def main():
     ap.add_argument("--cant-base", type=float, default=1.5)
     ap.add_argument("--gravity", type=float, default=9.81)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--writer", choices=["pandas", "polars-csv", "polars-parquet"], default="pandas")
     args = ap.parse_args()
     start = time.perf_counter()
     g = args.gravity
@@ -139,16 +145,27 @@ def main():
     qz = sz * cy * cx - cz * sy * sx
     flip = np.where(qw < 0, -1.0, 1.0)
 
-    df = pd.DataFrame({
+    columns = {
         "s": s, "x": x, "y": y, "z": z, "psi": psi, "theta": theta, "phi_frenet": phi,
         "phi_linear": phi_lin, "c_h": ch, "c_v": cv, "kappa": kappa, "tau_frenet": tau,
         "tau_linear": tau_lin, "n_x": n_x, "n_y": n_y, "n_z": n_z, "n_z_linear": n_z_lin,
         "balance_speed_frenet": bs_f, "balance_speed_linear": bs_l, "balance_speed_track": bs_t,
         "q_w": qw * flip, "q_x": qx * flip, "q_y": qy * flip, "q_z": qz * flip,
         "segment": seg, "kind": kind[seg],
-    })
-    df.to_csv(args.out, index=False)
-    print(f"{len(df)} nodes in {time.perf_counter() - start:.3f} s")
+    }
+    if args.writer == "pandas":
+        pd.DataFrame(columns).to_csv(args.out, index=False)
+    else:
+        import polars as pl
+
+        frame = pl.DataFrame(columns)
+        if args.writer == "polars-csv":
+            frame.write_csv(args.out)
+        else:
+            frame.write_parquet(args.out)
+    with open(args.out, "rb+") as f:
+        os.fsync(f.fileno())
+    print(f"{len(seg)} nodes in {time.perf_counter() - start:.3f} s")
 
 
 if __name__ == "__main__":

@@ -147,6 +147,36 @@ fn main() {
         100.0 * mcap_bytes as f64 / bytes as f64,
         children_peak_rss_mib()
     );
+    // The same build to Parquet: typed columns, zstd, byte-stream-split doubles.
+    let parquet_out = dir.path().join("parquet");
+    let parquet_time = best_of(runs, || {
+        let status = Command::new(exe)
+            .arg("build")
+            .arg(&input)
+            .args([
+                "--spacing",
+                &spacing.to_string(),
+                "--format",
+                "parquet",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&parquet_out)
+            .status()
+            .expect("run trackprep");
+        assert!(status.success());
+    });
+    let parquet_bytes = std::fs::metadata(parquet_out.join("main_line.nodes.parquet"))
+        .expect("main_line.nodes.parquet")
+        .len();
+    println!(
+        "end to end (trackprep build --format parquet → main_line.nodes.parquet, zstd): {:.3} s = {:.2} M nodes/s, {:.0} MB ({:.1}% of the CSV's size), peak RSS of any run so far {:.1} MiB",
+        parquet_time.as_secs_f64(),
+        rate(parquet_time) / 1e6,
+        parquet_bytes as f64 / 1e6,
+        100.0 * parquet_bytes as f64 / bytes as f64,
+        children_peak_rss_mib()
+    );
     let export_time = best_of(runs, || {
         let status = Command::new(exe)
             .arg("export")

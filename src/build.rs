@@ -19,6 +19,8 @@ pub enum Format {
     Csv,
     /// `<name>.mcap`: node and joint records, metadata and Foxglove scene messages.
     Mcap,
+    /// `<name>.nodes.parquet` and `<name>.joints.parquet`: the CSV's columns, typed.
+    Parquet,
 }
 
 /// How a build writes its results.
@@ -215,7 +217,7 @@ pub fn build_with_progress(
 fn check_formats(output: &OutputOptions) -> Result<(), Error> {
     if output.formats.is_empty() {
         return Err(Error::Usage(
-            "no output format: expected csv, mcap or csv,mcap".into(),
+            "no output format: expected csv, mcap, parquet or a list such as csv,mcap".into(),
         ));
     }
     Ok(())
@@ -235,6 +237,10 @@ pub fn output_paths(name: &str, dir: &Path, output: &OutputOptions) -> Vec<PathB
     }
     if output.formats.contains(&Format::Mcap) {
         paths.push(dir.join(format!("{name}.mcap")));
+    }
+    if output.formats.contains(&Format::Parquet) {
+        paths.push(dir.join(format!("{name}.nodes.parquet")));
+        paths.push(dir.join(format!("{name}.joints.parquet")));
     }
     paths
 }
@@ -287,7 +293,7 @@ pub fn stage_build(
     let mut nodes = None;
     let mut paths = paths.into_iter();
     // Every format writes every node once.
-    let passes = [Format::Csv, Format::Mcap]
+    let passes = [Format::Csv, Format::Mcap, Format::Parquet]
         .iter()
         .filter(|f| output.formats.contains(f))
         .count() as u64;
@@ -327,6 +333,27 @@ pub fn stage_build(
                 w,
                 &report,
             )
+        })?;
+        offset += mesh.len() as u64;
+    }
+    if output.formats.contains(&Format::Parquet) {
+        let (nodes_path, joints_path) = (paths.next(), paths.next());
+        let (nodes_path, joints_path) = (
+            nodes_path.expect("parquet paths"),
+            joints_path.expect("parquet paths"),
+        );
+        set.stage(&nodes_path, |w| {
+            let report = |done| {
+                progress(Progress {
+                    done: offset + done,
+                    total,
+                })
+            };
+            crate::output::parquet::write_nodes(&mesh, w, &report)
+                .map_err(|e| Error::io(&nodes_path, e))
+        })?;
+        set.stage(&joints_path, |w| {
+            crate::output::parquet::write_joints(&joints, w).map_err(|e| Error::io(&joints_path, e))
         })?;
     }
     Ok(BuildOutcome {

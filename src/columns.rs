@@ -5,6 +5,7 @@
 
 use crate::geometry::SegmentKind;
 use crate::mesh::Node;
+use std::ops::Range;
 
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -146,17 +147,23 @@ impl NodeColumns {
     /// Every node of `mesh`, computed chunk by chunk in parallel straight
     /// into the columns (no row buffer of the whole mesh).
     pub fn of(mesh: &crate::mesh::Mesh<'_>) -> NodeColumns {
+        let ranges: Vec<_> = mesh.chunk_ranges().collect();
+        NodeColumns::of_chunks(mesh, &ranges)
+    }
+
+    /// The nodes of consecutive chunks of [`crate::mesh::Mesh::chunk_ranges`]
+    /// (whole chunks, so every value is the one the node file holds).
+    pub fn of_chunks(mesh: &crate::mesh::Mesh<'_>, ranges: &[Range<usize>]) -> NodeColumns {
         use rayon::prelude::*;
-        let n = mesh.len();
+        let n = ranges.iter().map(|r| r.len()).sum();
         let mut values = vec![vec![0.0; n]; NUMBER_COLUMNS];
         let mut segment = vec![0; n];
         let mut kind = vec![SegmentKind::Tangent; n];
-        let ranges: Vec<_> = mesh.chunk_ranges().collect();
         // Each chunk gets its own disjoint window of every column.
         let mut windows: Vec<Window<'_>> = Vec::with_capacity(ranges.len());
         let mut rest_values: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
         let (mut rest_segment, mut rest_kind) = (segment.as_mut_slice(), kind.as_mut_slice());
-        for r in &ranges {
+        for r in ranges {
             let len = r.len();
             let mut cols = Vec::with_capacity(NUMBER_COLUMNS);
             for v in rest_values.iter_mut() {
@@ -178,7 +185,7 @@ impl NodeColumns {
             .zip(windows)
             .for_each_init(Vec::new, |nodes, (range, mut w)| {
                 nodes.clear();
-                mesh.nodes_into(range, nodes);
+                mesh.nodes_into(range.clone(), nodes);
                 for (i, node) in nodes.iter().enumerate() {
                     let row = NodeRow::from(node);
                     for (col, v) in w.values.iter_mut().zip(row.values) {

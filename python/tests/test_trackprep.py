@@ -101,9 +101,10 @@ def test_options_are_those_of_the_command_line(tmp_path):
 
 def test_write_gives_the_cli_files_byte_for_byte(tmp_path):
     path = DATA / "table1.toml"
-    cli_build(path, tmp_path / "cli", "--format", "csv,mcap")
-    written = trackprep.build(path).write(tmp_path / "py", formats=("csv", "mcap"))
-    assert sorted(p.name for p in written) == ["table1.joints.csv", "table1.mcap", "table1.nodes.csv"]
+    cli_build(path, tmp_path / "cli", "--format", "csv,mcap,parquet")
+    written = trackprep.build(path).write(tmp_path / "py", formats=("csv", "mcap", "parquet"))
+    assert sorted(p.name for p in written) == [
+        "table1.joints.csv", "table1.joints.parquet", "table1.mcap", "table1.nodes.csv", "table1.nodes.parquet"]
     for p in written:
         assert p.read_bytes() == (tmp_path / "cli" / p.name).read_bytes(), p.name
 

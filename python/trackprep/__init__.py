@@ -133,7 +133,9 @@ class Track:
         """Writes the files ``trackprep build`` writes: ``<name>.nodes.csv``
         and ``<name>.joints.csv`` for ``"csv"``, ``<name>.mcap`` for
         ``"mcap"`` (chunks compressed with ``"zstd"``, ``"lz4"`` or
-        ``"none"``). All files are written whole or none is; returns their paths."""
+        ``"none"``), ``<name>.nodes.parquet`` and ``<name>.joints.parquet``
+        for ``"parquet"``. All files are written whole or none is; returns
+        their paths."""
         return _write([self._handle], out_dir, formats, compression)
 
 

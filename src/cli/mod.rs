@@ -107,7 +107,7 @@ impl SettingsArgs {
 /// The output formats of `build` and `convert`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct OutputArgs {
-    /// Output formats, comma-separated: csv (nodes.csv and joints.csv), mcap (<name>.mcap), or csv,mcap.
+    /// Output formats, comma-separated: csv (nodes.csv and joints.csv), mcap (<name>.mcap), parquet (nodes.parquet and joints.parquet), or a list such as csv,mcap.
     #[arg(
         long,
         value_name = "FORMATS",

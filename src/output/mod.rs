@@ -2,6 +2,7 @@
 
 pub mod csv;
 pub mod mcap;
+pub mod parquet;
 pub mod set;
 
 pub use crate::number;

@@ -1,0 +1,322 @@
+//! `<name>.nodes.parquet` and `<name>.joints.parquet`: the columns of the
+//! CSV files with their types (float64, the segment and joint indices as
+//! int64, kinds as dictionary-encoded strings, undefined values as nulls),
+//! each column's unit and meaning in the file's key-value metadata.
+//!
+//! Written with the Apache Parquet crate's column writers, one row group of
+//! [`ROW_GROUP_NODES`] nodes at a time, so memory does not grow with the node
+//! count; the values are those of the CSV ([`crate::columns::as_written`]).
+
+use crate::columns::{ColumnType, NodeColumns, NODE_COLUMNS};
+use crate::mesh::Mesh;
+use crate::output::csv::{joint_columns, JointValues, WriteStats};
+use crate::report::JointRow;
+use parquet::basic::{Compression, Encoding, LogicalType, Repetition, Type as Physical, ZstdLevel};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::errors::ParquetError;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::{WriterProperties, WriterVersion};
+use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
+use parquet::schema::types::{ColumnPath, Type};
+use std::io::{self, Write};
+use std::sync::Arc;
+
+/// Nodes per row group: 32 chunks of the mesh, about 27 MB of values.
+pub const ROW_GROUP_NODES: usize = 32 * crate::mesh::CHUNK_NODES;
+
+fn io_error(e: ParquetError) -> io::Error {
+    match e {
+        ParquetError::External(e) => match e.downcast::<io::Error>() {
+            Ok(e) => *e,
+            Err(e) => io::Error::other(e),
+        },
+        e => io::Error::other(e),
+    }
+}
+
+/// A column of the schema.
+fn field(name: &str, physical: Physical, optional: bool, text: bool) -> Arc<Type> {
+    let repetition = match optional {
+        true => Repetition::OPTIONAL,
+        false => Repetition::REQUIRED,
+    };
+    let mut b = Type::primitive_type_builder(name, physical).with_repetition(repetition);
+    if text {
+        b = b.with_logical_type(Some(LogicalType::String));
+    }
+    Arc::new(b.build().expect("a valid column type"))
+}
+
+fn schema(name: &str, fields: Vec<Arc<Type>>) -> Arc<Type> {
+    Arc::new(
+        Type::group_type_builder(name)
+            .with_fields(fields)
+            .build()
+            .expect("a valid schema"),
+    )
+}
+
+/// Writer settings: zstd level 3 (polars' default), dictionaries only for
+/// the word columns (a dictionary of distinct floats costs time and, measured
+/// on a 1 M-node line, made the file 28 % larger), byte-stream split doubles.
+fn properties(
+    metadata: Vec<KeyValue>,
+    words: &[&str],
+    doubles: &[String],
+) -> Arc<WriterProperties> {
+    let mut b = WriterProperties::builder()
+        .set_writer_version(WriterVersion::PARQUET_1_0)
+        .set_dictionary_enabled(false)
+        .set_compression(Compression::ZSTD(
+            ZstdLevel::try_new(3).expect("3 is a zstd level"),
+        ))
+        .set_created_by(format!("trackprep {}", env!("CARGO_PKG_VERSION")))
+        .set_max_row_group_row_count(Some(ROW_GROUP_NODES))
+        .set_key_value_metadata(Some(metadata));
+    for w in words {
+        b = b.set_column_dictionary_enabled(ColumnPath::from(*w), true);
+    }
+    // Byte-stream split puts each byte of the doubles in its own stream, so
+    // zstd sees the slowly varying high bytes together: half the size of plain.
+    for d in doubles {
+        b = b.set_column_encoding(ColumnPath::from(d.as_str()), Encoding::BYTE_STREAM_SPLIT);
+    }
+    Arc::new(b.build())
+}
+
+/// The key-value metadata of the node file: `<column>.unit` and
+/// `<column>.description` for every column, and what wrote it.
+fn node_metadata() -> Vec<KeyValue> {
+    let mut kv = vec![KeyValue::new(
+        "trackprep.file".to_string(),
+        "nodes".to_string(),
+    )];
+    for c in &NODE_COLUMNS {
+        kv.push(KeyValue::new(
+            format!("{}.unit", c.name),
+            c.unit.to_string(),
+        ));
+        kv.push(KeyValue::new(
+            format!("{}.description", c.name),
+            c.description.to_string(),
+        ));
+    }
+    kv
+}
+
+/// Writes doubles, as nulls where NaN when `optional`.
+fn write_doubles(
+    col: &mut SerializedColumnWriter<'_>,
+    values: &[f64],
+    optional: bool,
+    defined: &mut Vec<f64>,
+    levels: &mut Vec<i16>,
+) -> Result<(), ParquetError> {
+    let w = col.typed::<DoubleType>();
+    if !optional {
+        w.write_batch(values, None, None)?;
+        return Ok(());
+    }
+    defined.clear();
+    levels.clear();
+    for &v in values {
+        levels.push(i16::from(!v.is_nan()));
+        if !v.is_nan() {
+            defined.push(v);
+        }
+    }
+    w.write_batch(defined, Some(levels), None)?;
+    Ok(())
+}
+
+/// Writes the node file of `mesh` to `out`, a row group at a time (its
+/// chunks computed in parallel); `progress` gets the rows written so far.
+pub fn write_nodes(
+    mesh: &Mesh<'_>,
+    out: &mut (dyn Write + Send),
+    progress: &(dyn Fn(u64) + Sync),
+) -> io::Result<WriteStats> {
+    let fields = NODE_COLUMNS
+        .iter()
+        .map(|c| match c.kind {
+            ColumnType::Number => field(c.name, Physical::DOUBLE, false, false),
+            ColumnType::Optional => field(c.name, Physical::DOUBLE, true, false),
+            ColumnType::Segment => field(c.name, Physical::INT64, false, false),
+            ColumnType::Kind => field(c.name, Physical::BYTE_ARRAY, false, true),
+        })
+        .collect();
+    let doubles: Vec<String> = NODE_COLUMNS
+        .iter()
+        .filter(|c| matches!(c.kind, ColumnType::Number | ColumnType::Optional))
+        .map(|c| c.name.to_string())
+        .collect();
+    let mut counted = Counted {
+        inner: out,
+        bytes: 0,
+    };
+    let mut writer = SerializedFileWriter::new(
+        &mut counted,
+        schema("nodes", fields),
+        properties(node_metadata(), &["kind"], &doubles),
+    )
+    .map_err(io_error)?;
+    let ranges: Vec<_> = mesh.chunk_ranges().collect();
+    let per_group = ROW_GROUP_NODES / crate::mesh::CHUNK_NODES;
+    let kinds: Vec<ByteArray> = ["tangent", "spiral", "curve"]
+        .iter()
+        .map(|k| ByteArray::from(*k))
+        .collect();
+    let (mut defined, mut levels) = (Vec::new(), Vec::new());
+    let mut rows = 0;
+    for group in ranges.chunks(per_group.max(1)) {
+        let columns = NodeColumns::of_chunks(mesh, group);
+        let mut rg = writer.next_row_group().map_err(io_error)?;
+        let mut numbers = columns.values.iter();
+        for c in &NODE_COLUMNS {
+            let mut col = rg
+                .next_column()
+                .map_err(io_error)?
+                .expect("a column per field");
+            match c.kind {
+                ColumnType::Number | ColumnType::Optional => write_doubles(
+                    &mut col,
+                    numbers.next().expect("a vector per numeric column"),
+                    c.kind == ColumnType::Optional,
+                    &mut defined,
+                    &mut levels,
+                ),
+                ColumnType::Segment => {
+                    let v: Vec<i64> = columns.segment.iter().map(|&s| s as i64).collect();
+                    col.typed::<Int64Type>()
+                        .write_batch(&v, None, None)
+                        .map(|_| ())
+                }
+                ColumnType::Kind => {
+                    let v: Vec<ByteArray> = columns
+                        .kind
+                        .iter()
+                        .map(|k| kinds[*k as usize].clone())
+                        .collect();
+                    col.typed::<ByteArrayType>()
+                        .write_batch(&v, None, None)
+                        .map(|_| ())
+                }
+            }
+            .map_err(io_error)?;
+            col.close().map_err(io_error)?;
+        }
+        rg.close().map_err(io_error)?;
+        rows += columns.len();
+        progress(rows as u64);
+    }
+    writer.close().map_err(io_error)?;
+    Ok(WriteStats {
+        rows,
+        bytes: counted.bytes,
+    })
+}
+
+/// Writes the joints report to `out` as one row group.
+pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Result<WriteStats> {
+    let columns = joint_columns(joints);
+    let fields = columns
+        .iter()
+        .map(|(name, values)| match values {
+            JointValues::Index(_) => field(name, Physical::INT64, false, false),
+            JointValues::Number(_) => field(name, Physical::DOUBLE, name != "s", false),
+            JointValues::Text(_) => {
+                field(name, Physical::BYTE_ARRAY, !name.ends_with("_kind"), true)
+            }
+        })
+        .collect();
+    let mut metadata = vec![KeyValue::new(
+        "trackprep.file".to_string(),
+        "joints".to_string(),
+    )];
+    for q in &crate::report::QUANTITIES {
+        metadata.push(KeyValue::new(
+            format!("{}.unit", q.name),
+            q.unit.to_string(),
+        ));
+        metadata.push(KeyValue::new(
+            format!("{}.description", q.name),
+            format!(
+                "{}: columns {n}_left, {n}_right, {n}_jump",
+                q.description,
+                n = q.name
+            ),
+        ));
+    }
+    let doubles: Vec<String> = columns
+        .iter()
+        .filter(|(_, v)| matches!(v, JointValues::Number(_)))
+        .map(|(n, _)| n.clone())
+        .collect();
+    let mut counted = Counted {
+        inner: out,
+        bytes: 0,
+    };
+    let mut writer = SerializedFileWriter::new(
+        &mut counted,
+        schema("joints", fields),
+        properties(metadata, &["left_kind", "right_kind", "changed"], &doubles),
+    )
+    .map_err(io_error)?;
+    let mut rg = writer.next_row_group().map_err(io_error)?;
+    let (mut defined, mut levels) = (Vec::new(), Vec::new());
+    for (name, values) in &columns {
+        let mut col = rg
+            .next_column()
+            .map_err(io_error)?
+            .expect("a column per field");
+        match values {
+            JointValues::Index(v) => {
+                let v: Vec<i64> = v.iter().map(|&i| i as i64).collect();
+                col.typed::<Int64Type>()
+                    .write_batch(&v, None, None)
+                    .map(|_| ())
+            }
+            JointValues::Number(v) => {
+                write_doubles(&mut col, v, name != "s", &mut defined, &mut levels)
+            }
+            JointValues::Text(v) => {
+                let present: Vec<ByteArray> = v
+                    .iter()
+                    .flatten()
+                    .map(|t| ByteArray::from(t.as_str()))
+                    .collect();
+                let optional = !name.ends_with("_kind");
+                let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
+                col.typed::<ByteArrayType>()
+                    .write_batch(&present, optional.then_some(&levels[..]), None)
+                    .map(|_| ())
+            }
+        }
+        .map_err(io_error)?;
+        col.close().map_err(io_error)?;
+    }
+    rg.close().map_err(io_error)?;
+    writer.close().map_err(io_error)?;
+    Ok(WriteStats {
+        rows: joints.len(),
+        bytes: counted.bytes,
+    })
+}
+
+/// A writer that counts the bytes through it.
+struct Counted<'a> {
+    inner: &'a mut (dyn Write + Send),
+    bytes: u64,
+}
+
+impl Write for Counted<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
+}
