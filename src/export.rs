@@ -154,3 +154,87 @@ pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, E
     })?;
     set.commit()
 }
+
+/// The CSV name of a node or joints Parquet file: `t.nodes.parquet` → `t.nodes.csv`.
+fn csv_name_of(parquet: &Path) -> String {
+    let stem = parquet
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "track".into());
+    format!("{stem}.csv")
+}
+
+/// Writes the CSV file of a node or joints Parquet file written by
+/// `build --format parquet` (`t.nodes.parquet` → `t.nodes.csv`) into
+/// `out_dir`, by default the file's folder, byte for byte what `build
+/// --format csv` writes. Row groups are read one at a time. A file whose
+/// columns are not those of a node file or a joints report is refused.
+pub fn export_parquet_csv(parquet: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, Error> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let bad = |m: String| Error::from(InputError::new(parquet, 0, 0, m));
+    let file = crate::input::file::open_input(parquet)?;
+    let reader = SerializedFileReader::new(file)
+        .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
+    let names: Vec<String> = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let header = names.join(",");
+    if header != node_header() && header != crate::output::csv::joint_header() {
+        return Err(bad(format!(
+            "the columns `{}` are neither a node file's nor a joints report's: expected a file written by `trackprep build --format parquet`",
+            crate::error::excerpt(&header)
+        )));
+    }
+    let lock = OutputLock::acquire(&crate::build::output_dir(parquet, out_dir))?;
+    let inputs = Inputs::of([parquet]);
+    let mut set = OutputSet::new(&lock, &inputs);
+    let csv_path = set.path(&csv_name_of(parquet));
+    set.check(&csv_path)?;
+    set.stage(&csv_path, |w| {
+        let io = |e: std::io::Error| Error::io(&csv_path, e);
+        let mut text = Vec::with_capacity(1 << 20);
+        text.extend_from_slice(header.as_bytes());
+        text.push(b'\n');
+        let rows = reader
+            .get_row_iter(None)
+            .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
+        for (i, row) in rows.enumerate() {
+            let row = row.map_err(|e| bad(format!("row {}: {e}", i + 1)))?;
+            for (k, (name, field)) in row.get_column_iter().enumerate() {
+                if k > 0 {
+                    text.push(b',');
+                }
+                match field {
+                    Field::Null => {}
+                    Field::Double(v) => crate::number::push_f64(&mut text, *v),
+                    Field::Long(v) => {
+                        text.extend_from_slice(itoa::Buffer::new().format(*v).as_bytes())
+                    }
+                    Field::Str(s) if !s.contains([',', '\n', '\r', '"']) => {
+                        text.extend_from_slice(s.as_bytes())
+                    }
+                    other => {
+                        return Err(bad(format!(
+                            "row {}, column {name}: {}: expected a number or a word",
+                            i + 1,
+                            crate::error::excerpt(&format!("{other:?}"))
+                        )))
+                    }
+                }
+            }
+            text.push(b'\n');
+            if text.len() >= 1 << 20 {
+                w.write_all(&text).map_err(io)?;
+                text.clear();
+            }
+        }
+        w.write_all(&text).map_err(io)
+    })?;
+    set.commit()
+}

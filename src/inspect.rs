@@ -1,4 +1,4 @@
-//! `inspect`: what a node file, a joints report or an MCAP file holds.
+//! `inspect`: what a node file, a joints report, an MCAP or a Parquet file holds.
 
 use crate::error::{Error, InputError};
 use crate::input::file::{open_input, read_line_bounded};
@@ -22,6 +22,8 @@ pub fn describe(path: &Path) -> Result<String, Error> {
     let n = file.read(&mut magic).map_err(|e| Error::io(path, e))?;
     if n >= 5 && &magic[..5] == b"\x89MCAP" {
         describe_mcap(path)
+    } else if n >= 4 && &magic[..4] == b"PAR1" {
+        describe_parquet(path, file)
     } else {
         describe_csv(path)
     }
@@ -58,6 +60,76 @@ fn describe_mcap(path: &Path) -> Result<String, Error> {
     }
     let _ = writeln!(out, "\njoints:");
     out.push_str(&summary_indented(&joints));
+    Ok(out)
+}
+
+/// A Parquet file's table from its footer alone: who wrote it, rows and row
+/// groups, and each column's type, nulls and unit.
+fn describe_parquet(path: &Path, file: std::fs::File) -> Result<String, Error> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let reader = SerializedFileReader::new(file)
+        .map_err(|e| InputError::new(path, 0, 0, format!("not a readable Parquet file: {e}")))?;
+    let meta = reader.metadata();
+    let file_meta = meta.file_metadata();
+    let kv: Vec<(String, String)> = file_meta
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let get = |key: &str| kv.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: Parquet{} written by {}",
+        path.display(),
+        get("trackprep.file").map_or(String::new(), |t| format!(" {t} table")),
+        file_meta.created_by().unwrap_or("an unnamed writer")
+    );
+    let compressed: i64 = (0..meta.num_row_groups())
+        .map(|g| meta.row_group(g).compressed_size())
+        .sum();
+    let _ = writeln!(
+        out,
+        "{} rows in {} {}, {} compressed",
+        file_meta.num_rows(),
+        meta.num_row_groups(),
+        crate::report::plural(meta.num_row_groups(), "row group", "row groups"),
+        crate::input::file::human_bytes(compressed.max(0) as u64)
+    );
+    let _ = writeln!(
+        out,
+        "
+columns:"
+    );
+    let columns = file_meta.schema_descr().columns();
+    let width = columns.iter().map(|c| c.name().len()).max().unwrap_or(0);
+    for (i, c) in columns.iter().enumerate() {
+        let nulls: Option<u64> = (0..meta.num_row_groups())
+            .map(|g| {
+                meta.row_group(g)
+                    .column(i)
+                    .statistics()
+                    .and_then(|s| s.null_count_opt())
+            })
+            .sum();
+        let unit = get(&format!("{}.unit", c.name()))
+            .or_else(|| {
+                // Joint columns carry the unit of their quantity (`c_h_left` → `c_h.unit`).
+                let stem = c.name().rsplit_once('_').map(|(stem, _)| stem)?;
+                get(&format!("{stem}.unit"))
+            })
+            .unwrap_or("");
+        let _ = writeln!(
+            out,
+            "  {:width$}  {:<10} {:>9} nulls  {unit}",
+            c.name(),
+            format!("{:?}", c.physical_type()).to_lowercase(),
+            nulls.map_or("?".to_string(), |n| n.to_string()),
+        );
+    }
     Ok(out)
 }
 

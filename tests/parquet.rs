@@ -124,3 +124,79 @@ fn convert_writes_parquet_beside_the_table() {
         ["si.joints.parquet", "si.nodes.parquet", "si.table.csv"]
     );
 }
+
+#[test]
+fn export_turns_parquet_back_into_the_csv_byte_for_byte() {
+    let out = tempfile::tempdir().unwrap();
+    let (dir, back) = (out.path().join("built"), out.path().join("back"));
+    trackprep()
+        .args(["build", "--format", "csv,parquet", "-q", "--out"])
+        .arg(&dir)
+        .arg(data("table1.toml"))
+        .assert()
+        .success();
+    for name in ["table1.nodes", "table1.joints"] {
+        trackprep()
+            .args(["export", "-q", "--out"])
+            .arg(&back)
+            .arg(dir.join(format!("{name}.parquet")))
+            .assert()
+            .success();
+        assert_eq!(
+            std::fs::read(back.join(format!("{name}.csv"))).unwrap(),
+            std::fs::read(dir.join(format!("{name}.csv"))).unwrap(),
+            "{name}.csv"
+        );
+    }
+    // A truncated file is refused by name, and leaves nothing behind.
+    let whole = std::fs::read(dir.join("table1.nodes.parquet")).unwrap();
+    let cut = out.path().join("cut.nodes.parquet");
+    std::fs::write(&cut, &whole[..whole.len() / 2]).unwrap();
+    let empty = out.path().join("empty");
+    let result = trackprep()
+        .args(["export", "--out"])
+        .arg(&empty)
+        .arg(&cut)
+        .assert()
+        .code(2);
+    let stderr = util::stderr(result.get_output());
+    assert!(
+        stderr.contains("cut.nodes.parquet") && stderr.contains("not a readable Parquet file"),
+        "{stderr}"
+    );
+    assert!(!empty.exists() || util::files_in(&empty).is_empty());
+}
+
+#[test]
+fn inspect_describes_a_parquet_file_from_its_footer() {
+    let out = tempfile::tempdir().unwrap();
+    trackprep()
+        .args(["build", "--format", "parquet", "-q", "--out"])
+        .arg(out.path())
+        .arg(data("table1.toml"))
+        .assert()
+        .success();
+    let text = String::from_utf8(
+        trackprep()
+            .arg("inspect")
+            .arg(out.path().join("table1.nodes.parquet"))
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    assert!(
+        text.contains("Parquet nodes table written by trackprep"),
+        "{text}"
+    );
+    assert!(text.contains("79 rows in 1 row group,"), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("balance_speed_track "))
+        .unwrap();
+    // The track balance speed is undefined where C_H = 0: the 31 tangent nodes and the spiral's first, at 30.48 m.
+    assert!(
+        line.contains(" 32 nulls") && line.ends_with("m/s"),
+        "{line}"
+    );
+}

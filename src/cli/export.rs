@@ -1,4 +1,4 @@
-//! `trackprep export`: an MCAP file written by trackprep back to CSV.
+//! `trackprep export`: an MCAP or Parquet file written by trackprep back to CSV.
 
 use clap::Args;
 use std::path::PathBuf;
@@ -14,7 +14,9 @@ pub enum ExportFormat {
 /// Arguments of `trackprep export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
-    /// An MCAP file written by `trackprep build --format mcap`.
+    /// An MCAP file written by `trackprep build --format mcap` (→ nodes.csv
+    /// and joints.csv), or a nodes or joints Parquet file written by `build
+    /// --format parquet` (→ the CSV file of the same name).
     pub input: PathBuf,
     /// Format to export to.
     #[arg(long, value_name = "FORMAT", default_value = "csv")]
@@ -30,7 +32,14 @@ pub struct ExportArgs {
 /// Runs `trackprep export`.
 pub fn run(args: &ExportArgs) -> Result<ExitCode, crate::Error> {
     let ExportFormat::Csv = args.to;
-    let written = crate::export::export_csv(&args.input, args.out.as_deref())?;
+    let is_parquet = args
+        .input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+    let written = match is_parquet {
+        true => crate::export::export_parquet_csv(&args.input, args.out.as_deref())?,
+        false => crate::export::export_csv(&args.input, args.out.as_deref())?,
+    };
     if !args.quiet {
         let text: String = written
             .iter()

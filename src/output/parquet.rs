@@ -233,6 +233,14 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
         "trackprep.file".to_string(),
         "joints".to_string(),
     )];
+    for (name, unit) in [
+        ("s", "m"),
+        ("station", "m"),
+        ("closure_position", "m"),
+        ("closure_direction", "rad"),
+    ] {
+        metadata.push(KeyValue::new(format!("{name}.unit"), unit.to_string()));
+    }
     for q in &crate::report::QUANTITIES {
         metadata.push(KeyValue::new(
             format!("{}.unit", q.name),
