@@ -6,6 +6,7 @@
 
 use rayon::prelude::*;
 use std::hint::black_box;
+use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 use trackprep::input::{read_track, SettingsOverride};
@@ -13,6 +14,21 @@ use trackprep::mesh::Mesh;
 
 mod common;
 use common::*;
+
+/// The best of `runs` runs of `trackprep build INPUT --spacing S --format F --out OUT`.
+fn time_build(runs: usize, input: &Path, spacing: f64, format: &str, out: &Path) -> Duration {
+    best_of(runs, || {
+        let status = Command::new(env!("CARGO_BIN_EXE_trackprep"))
+            .arg("build")
+            .arg(input)
+            .args(["--spacing", &spacing.to_string(), "--format", format])
+            .args(["--quiet", "--out"])
+            .arg(out)
+            .status()
+            .expect("run trackprep");
+        assert!(status.success());
+    })
+}
 
 /// Peak resident set of the largest finished child process, in MiB.
 fn children_peak_rss_mib() -> f64 {
@@ -94,16 +110,7 @@ fn main() {
     // End to end through the binary, as a user runs it: read the CSV, write nodes.csv and joints.csv.
     let exe = env!("CARGO_BIN_EXE_trackprep");
     let out = dir.path().join("out");
-    let end_to_end = best_of(runs, || {
-        let status = Command::new(exe)
-            .arg("build")
-            .arg(&input)
-            .args(["--spacing", &spacing.to_string(), "--quiet", "--out"])
-            .arg(&out)
-            .status()
-            .expect("run trackprep");
-        assert!(status.success());
-    });
+    let end_to_end = time_build(runs, &input, spacing, "csv", &out);
     let bytes = std::fs::metadata(out.join("main_line.nodes.csv"))
         .expect("nodes.csv")
         .len();
@@ -118,23 +125,7 @@ fn main() {
 
     // The same build to MCAP (zstd): node and joint records, scene and frames.
     let mcap_out = dir.path().join("mcap");
-    let mcap_time = best_of(runs, || {
-        let status = Command::new(exe)
-            .arg("build")
-            .arg(&input)
-            .args([
-                "--spacing",
-                &spacing.to_string(),
-                "--format",
-                "mcap",
-                "--quiet",
-                "--out",
-            ])
-            .arg(&mcap_out)
-            .status()
-            .expect("run trackprep");
-        assert!(status.success());
-    });
+    let mcap_time = time_build(runs, &input, spacing, "mcap", &mcap_out);
     let mcap_bytes = std::fs::metadata(mcap_out.join("main_line.mcap"))
         .expect("main_line.mcap")
         .len();
@@ -149,23 +140,7 @@ fn main() {
     );
     // The same build to Parquet: typed columns, zstd, byte-stream-split doubles.
     let parquet_out = dir.path().join("parquet");
-    let parquet_time = best_of(runs, || {
-        let status = Command::new(exe)
-            .arg("build")
-            .arg(&input)
-            .args([
-                "--spacing",
-                &spacing.to_string(),
-                "--format",
-                "parquet",
-                "--quiet",
-                "--out",
-            ])
-            .arg(&parquet_out)
-            .status()
-            .expect("run trackprep");
-        assert!(status.success());
-    });
+    let parquet_time = time_build(runs, &input, spacing, "parquet", &parquet_out);
     let parquet_bytes = std::fs::metadata(parquet_out.join("main_line.nodes.parquet"))
         .expect("main_line.nodes.parquet")
         .len();

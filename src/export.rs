@@ -170,20 +170,11 @@ fn csv_name_of(parquet: &Path) -> String {
 /// --format csv` writes. Row groups are read one at a time. A file whose
 /// columns are not those of a node file or a joints report is refused.
 pub fn export_parquet_csv(parquet: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, Error> {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::file::reader::FileReader;
     use parquet::record::Field;
     let bad = |m: String| Error::from(InputError::new(parquet, 0, 0, m));
-    let file = crate::input::file::open_input(parquet)?;
-    let reader = SerializedFileReader::new(file)
-        .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
-    let names: Vec<String> = reader
-        .metadata()
-        .file_metadata()
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name().to_string())
-        .collect();
+    let reader = crate::output::parquet::open(parquet, crate::input::file::open_input(parquet)?)?;
+    let names = crate::output::parquet::column_names(&reader);
     let header = names.join(",");
     if header != node_header() && header != crate::output::csv::joint_header() {
         return Err(bad(format!(

@@ -66,9 +66,8 @@ fn describe_mcap(path: &Path) -> Result<String, Error> {
 /// A Parquet file's table from its footer alone: who wrote it, rows and row
 /// groups, and each column's type, nulls and unit.
 fn describe_parquet(path: &Path, file: std::fs::File) -> Result<String, Error> {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    let reader = SerializedFileReader::new(file)
-        .map_err(|e| InputError::new(path, 0, 0, format!("not a readable Parquet file: {e}")))?;
+    use parquet::file::reader::FileReader;
+    let reader = crate::output::parquet::open(path, file)?;
     let meta = reader.metadata();
     let file_meta = meta.file_metadata();
     let kv: Vec<(String, String)> = file_meta

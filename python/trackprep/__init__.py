@@ -24,6 +24,7 @@ import pandas as pd
 from . import _native
 from . import lv
 from ._error import TrackError
+from ._frames import pandas_frame, table_csv
 
 __all__ = ["build", "Build", "Track", "Frames", "TrackError", "TrackWarning", "lv", "NODE_UNITS"]
 
@@ -104,10 +105,7 @@ class Track:
         (per quantity its ``_left``, ``_right`` and ``_jump``), NaN or None
         where the CSV field is empty."""
         if self._joints is None:
-            data = {}
-            for name, values in self._joint_columns:
-                data[name] = values if isinstance(values, np.ndarray) else pd.Series(values, dtype=object)
-            self._joints = pd.DataFrame(data)
+            self._joints = pandas_frame(self._joint_columns)
         return self._joints
 
     def to_polars(self) -> Frames:
@@ -197,15 +195,6 @@ def _write(handles, out_dir, formats, compression) -> List[Path]:
     return [Path(p) for p in _native.write(handles, os.fspath(out_dir), list(formats), compression)]
 
 
-def _table_csv(frame: Any) -> Optional[str]:
-    """A pandas or polars DataFrame as CSV text (None for anything else)."""
-    if isinstance(frame, pd.DataFrame):
-        return frame.to_csv(index=False)
-    if type(frame).__module__.split(".")[0] == "polars" and hasattr(frame, "write_csv"):
-        return frame.write_csv()
-    return None
-
-
 def build(
     source: Source,
     *,
@@ -250,7 +239,7 @@ def build(
         stationing=stationing,
         alignment=alignment,
     )
-    text = _table_csv(source)
+    text = table_csv(source)
     if text is not None:
         built = _native.build(text=text, **options)
         label = "DataFrame"

@@ -17,6 +17,7 @@ from typing import Any, Optional, Sequence, Union
 import pandas as pd
 
 from . import _native
+from ._frames import pandas_frame, table_csv
 
 __all__ = ["nadal", "coefficients", "gamma_c", "spatial", "sweep", "climb", "criteria"]
 
@@ -83,17 +84,16 @@ def _range(value: Optional[Range]) -> Optional[str]:
 
 def _frame(table) -> pd.DataFrame:
     names, columns, notes = table
-    frame = pd.DataFrame({n: (c if not isinstance(c, list) else pd.Series(c, dtype=object)) for n, c in zip(names, columns)})
+    frame = pandas_frame(zip(names, columns))
     frame.attrs["notes"] = list(notes)
     return frame
 
 
 def _csv_source(value: PathOrFrame, what: str):
     """(path, text) of a file path or a DataFrame of measured series."""
-    if isinstance(value, pd.DataFrame):
-        return what, value.to_csv(index=False)
-    if type(value).__module__.split(".")[0] == "polars" and hasattr(value, "write_csv"):
-        return what, value.write_csv()
+    text = table_csv(value)
+    if text is not None:
+        return what, text
     if isinstance(value, (str, os.PathLike)):
         return os.fspath(value), None
     raise TypeError(f"{what}: expected a path or a DataFrame, not {type(value).__name__}")

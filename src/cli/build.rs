@@ -12,6 +12,7 @@ use std::process::ExitCode;
 #[command(
     after_help = "Writes <name>.nodes.csv (one row per node) and <name>.joints.csv \
 (left/right limits and jumps at every joint), or <name>.mcap with --format mcap, \
+<name>.nodes.parquet and <name>.joints.parquet with --format parquet, \
 <name> being the input's file stem, all or none of them. \
 Options given here override the TOML file's [settings]. Transition shapes, vertical \
 laws, stationing and bank interpolation: docs/transitions.md. An IFC 4.3 or LandXML \

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 /// Arguments of `trackprep inspect`.
 #[derive(Debug, Args)]
 pub struct InspectArgs {
-    /// A file written by trackprep (`<name>.mcap`, `<name>.nodes.csv` or `<name>.joints.csv`), or an
+    /// A file written by trackprep (`<name>.mcap`, `<name>.nodes.csv`, `<name>.joints.csv` or their `.parquet` forms), or an
     /// IFC 4.3 or LandXML alignment file (its alignments, lengths, segment types and closure).
     pub input: PathBuf,
 }

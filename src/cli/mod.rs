@@ -51,9 +51,9 @@ pub enum Command {
     Convert(convert::ConvertArgs),
     /// Draw the paper's figures (angles, curvatures, torsion, balance speeds, normals, plan and profile) as SVG or PNG.
     Plot(plot::PlotArgs),
-    /// Turn an MCAP file written by `build --format mcap` back into nodes.csv and joints.csv.
+    /// Turn an MCAP file written by `build --format mcap` back into nodes.csv and joints.csv, or a Parquet file into its CSV file.
     Export(export::ExportArgs),
-    /// Show what a trackprep file (MCAP, nodes.csv or joints.csv) holds.
+    /// Show what a trackprep file (MCAP, Parquet, nodes.csv or joints.csv) holds.
     Inspect(inspect::InspectArgs),
     /// Nadal's and the spatial L/V limit for a flange angle and friction coefficient.
     Lv(lv::LvArgs),

@@ -8,6 +8,7 @@
 //! count; the values are those of the CSV ([`crate::columns::as_written`]).
 
 use crate::columns::{ColumnType, NodeColumns, NODE_COLUMNS};
+use crate::error::{Error, InputError};
 use crate::mesh::Mesh;
 use crate::output::csv::{joint_columns, JointValues, WriteStats};
 use crate::report::JointRow;
@@ -16,9 +17,12 @@ use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::errors::ParquetError;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::{WriterProperties, WriterVersion};
+use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
 use parquet::schema::types::{ColumnPath, Type};
+use std::fs::File;
 use std::io::{self, Write};
+use std::path::Path;
 use std::sync::Arc;
 
 /// Nodes per row group: 32 chunks of the mesh, about 27 MB of values.
@@ -56,14 +60,18 @@ fn schema(name: &str, fields: Vec<Arc<Type>>) -> Arc<Type> {
     )
 }
 
-/// Writer settings: zstd level 3 (polars' default), dictionaries only for
-/// the word columns (a dictionary of distinct floats costs time and, measured
-/// on a 1 M-node line, made the file 28 % larger), byte-stream split doubles.
-fn properties(
+/// A file writer of table `name` with these columns: zstd level 3 (polars'
+/// default), a dictionary for every word column and none for the doubles (a
+/// dictionary of distinct floats costs time and, measured on a 1 M-node line,
+/// made the file 28 % larger), the doubles byte-stream split (each byte in its
+/// own stream, so zstd sees the slowly varying high bytes together: half the
+/// size of plain).
+fn file_writer<'w>(
+    out: &'w mut (dyn Write + Send),
+    name: &str,
+    fields: Vec<Arc<Type>>,
     metadata: Vec<KeyValue>,
-    words: &[&str],
-    doubles: &[String],
-) -> Arc<WriterProperties> {
+) -> io::Result<SerializedFileWriter<&'w mut (dyn Write + Send)>> {
     let mut b = WriterProperties::builder()
         .set_writer_version(WriterVersion::PARQUET_1_0)
         .set_dictionary_enabled(false)
@@ -73,15 +81,26 @@ fn properties(
         .set_created_by(format!("trackprep {}", env!("CARGO_PKG_VERSION")))
         .set_max_row_group_row_count(Some(ROW_GROUP_NODES))
         .set_key_value_metadata(Some(metadata));
-    for w in words {
-        b = b.set_column_dictionary_enabled(ColumnPath::from(*w), true);
+    for f in &fields {
+        let path = ColumnPath::from(f.name());
+        b = match f.get_physical_type() {
+            Physical::DOUBLE => b.set_column_encoding(path, Encoding::BYTE_STREAM_SPLIT),
+            Physical::BYTE_ARRAY => b.set_column_dictionary_enabled(path, true),
+            _ => b,
+        };
     }
-    // Byte-stream split puts each byte of the doubles in its own stream, so
-    // zstd sees the slowly varying high bytes together: half the size of plain.
-    for d in doubles {
-        b = b.set_column_encoding(ColumnPath::from(d.as_str()), Encoding::BYTE_STREAM_SPLIT);
-    }
-    Arc::new(b.build())
+    SerializedFileWriter::new(out, schema(name, fields), Arc::new(b.build())).map_err(io_error)
+}
+
+/// Whether a schema column may hold nulls.
+fn is_optional(field: &Type) -> bool {
+    field.get_basic_info().repetition() == Repetition::OPTIONAL
+}
+
+/// Writes the footer; returns the size of the whole file.
+fn finish(mut writer: SerializedFileWriter<&mut (dyn Write + Send)>) -> io::Result<u64> {
+    writer.finish().map_err(io_error)?;
+    Ok(writer.bytes_written() as u64)
 }
 
 /// The key-value metadata of the node file: `<column>.unit` and
@@ -145,21 +164,7 @@ pub fn write_nodes(
             ColumnType::Kind => field(c.name, Physical::BYTE_ARRAY, false, true),
         })
         .collect();
-    let doubles: Vec<String> = NODE_COLUMNS
-        .iter()
-        .filter(|c| matches!(c.kind, ColumnType::Number | ColumnType::Optional))
-        .map(|c| c.name.to_string())
-        .collect();
-    let mut counted = Counted {
-        inner: out,
-        bytes: 0,
-    };
-    let mut writer = SerializedFileWriter::new(
-        &mut counted,
-        schema("nodes", fields),
-        properties(node_metadata(), &["kind"], &doubles),
-    )
-    .map_err(io_error)?;
+    let mut writer = file_writer(out, "nodes", fields, node_metadata())?;
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
     let per_group = ROW_GROUP_NODES / crate::mesh::CHUNK_NODES;
     let kinds: Vec<ByteArray> = ["tangent", "spiral", "curve"]
@@ -209,17 +214,16 @@ pub fn write_nodes(
         rows += columns.len();
         progress(rows as u64);
     }
-    writer.close().map_err(io_error)?;
     Ok(WriteStats {
         rows,
-        bytes: counted.bytes,
+        bytes: finish(writer)?,
     })
 }
 
 /// Writes the joints report to `out` as one row group.
 pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Result<WriteStats> {
     let columns = joint_columns(joints);
-    let fields = columns
+    let fields: Vec<Arc<Type>> = columns
         .iter()
         .map(|(name, values)| match values {
             JointValues::Index(_) => field(name, Physical::INT64, false, false),
@@ -255,24 +259,11 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
             ),
         ));
     }
-    let doubles: Vec<String> = columns
-        .iter()
-        .filter(|(_, v)| matches!(v, JointValues::Number(_)))
-        .map(|(n, _)| n.clone())
-        .collect();
-    let mut counted = Counted {
-        inner: out,
-        bytes: 0,
-    };
-    let mut writer = SerializedFileWriter::new(
-        &mut counted,
-        schema("joints", fields),
-        properties(metadata, &["left_kind", "right_kind", "changed"], &doubles),
-    )
-    .map_err(io_error)?;
+    let mut writer = file_writer(out, "joints", fields.clone(), metadata)?;
     let mut rg = writer.next_row_group().map_err(io_error)?;
     let (mut defined, mut levels) = (Vec::new(), Vec::new());
-    for (name, values) in &columns {
+    for ((_, values), field) in columns.iter().zip(&fields) {
+        let optional = is_optional(field);
         let mut col = rg
             .next_column()
             .map_err(io_error)?
@@ -285,7 +276,7 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
                     .map(|_| ())
             }
             JointValues::Number(v) => {
-                write_doubles(&mut col, v, name != "s", &mut defined, &mut levels)
+                write_doubles(&mut col, v, optional, &mut defined, &mut levels)
             }
             JointValues::Text(v) => {
                 let present: Vec<ByteArray> = v
@@ -293,7 +284,6 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
                     .flatten()
                     .map(|t| ByteArray::from(t.as_str()))
                     .collect();
-                let optional = !name.ends_with("_kind");
                 let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
                 col.typed::<ByteArrayType>()
                     .write_batch(&present, optional.then_some(&levels[..]), None)
@@ -304,27 +294,27 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
         col.close().map_err(io_error)?;
     }
     rg.close().map_err(io_error)?;
-    writer.close().map_err(io_error)?;
     Ok(WriteStats {
         rows: joints.len(),
-        bytes: counted.bytes,
+        bytes: finish(writer)?,
     })
 }
 
-/// A writer that counts the bytes through it.
-struct Counted<'a> {
-    inner: &'a mut (dyn Write + Send),
-    bytes: u64,
+/// Opens a Parquet file for reading; a file that is not one is refused by name.
+pub fn open(path: &Path, file: File) -> Result<SerializedFileReader<File>, Error> {
+    SerializedFileReader::new(file).map_err(|e| {
+        InputError::new(path, 0, 0, format!("not a readable Parquet file: {e}")).into()
+    })
 }
 
-impl Write for Counted<'_> {
-    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        self.bytes += n as u64;
-        Ok(n)
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        self.inner.flush()
-    }
+/// The column names of a Parquet file, in order.
+pub fn column_names(reader: &SerializedFileReader<File>) -> Vec<String> {
+    reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect()
 }
