@@ -30,6 +30,8 @@ pub struct OutputOptions {
     pub formats: Vec<Format>,
     /// MCAP chunk compression.
     pub compression: Compression,
+    /// Encoding of the MCAP node and joint records.
+    pub mcap_encoding: crate::output::mcap::Encoding,
 }
 
 impl Default for OutputOptions {
@@ -37,6 +39,7 @@ impl Default for OutputOptions {
         OutputOptions {
             formats: vec![Format::Csv],
             compression: Compression::Zstd,
+            mcap_encoding: crate::output::mcap::Encoding::Protobuf,
         }
     }
 }
@@ -328,7 +331,10 @@ pub fn stage_build(
                 &mesh,
                 &joints,
                 &input,
-                output.compression,
+                crate::output::mcap::write::McapOptions {
+                    compression: output.compression,
+                    encoding: output.mcap_encoding,
+                },
                 &path,
                 w,
                 &report,

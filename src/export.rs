@@ -4,8 +4,7 @@
 use crate::columns::{node_header, NodeRow};
 use crate::error::{Error, InputError};
 use crate::output::csv::write_joints;
-use crate::output::mcap::read::{check_contents, stream};
-use crate::output::mcap::records::joint_from_json;
+use crate::output::mcap::read::{check_contents, stream, LazyDecoder, RecordDecoder};
 use crate::output::mcap::{JOINTS_TOPIC, NODES_TOPIC};
 use crate::output::{Inputs, OutputLock, OutputSet};
 use rayon::prelude::*;
@@ -22,6 +21,8 @@ struct Batch {
     ends: Vec<usize>,
     /// Number of node messages before this batch.
     first: u64,
+    /// The node channel's decoder, once its first message is seen.
+    decoder: Option<RecordDecoder>,
 }
 
 impl Batch {
@@ -40,7 +41,12 @@ impl Batch {
                 let mut range: Option<(f64, f64)> = None;
                 for (i, &(a, b)) in spans.iter().enumerate() {
                     let number = self.first + (k * 1024 + i) as u64 + 1;
-                    let record: NodeRow = serde_json::from_slice(&self.data[a..b])
+                    let decoder = self
+                        .decoder
+                        .as_ref()
+                        .expect("a batch with messages has a decoder");
+                    let record: NodeRow = decoder
+                        .node(&self.data[a..b])
                         .map_err(|e| format!("node message {number}: {e}"))?;
                     let s = record.values[0];
                     if let Some((_, prev)) = range {
@@ -115,8 +121,12 @@ pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, E
             batch.ends.clear();
             Ok::<(), String>(())
         };
-        let summary = stream(mcap, |topic, _, data| match topic {
+        let mut joint_decoder = LazyDecoder::default();
+        let summary = stream(mcap, |channel, _, data| match channel.topic.as_str() {
             NODES_TOPIC => {
+                if batch.decoder.is_none() {
+                    batch.decoder = Some(RecordDecoder::nodes(channel)?);
+                }
                 batch.data.extend_from_slice(data);
                 batch.ends.push(batch.data.len());
                 if batch.ends.len() >= BATCH_MESSAGES {
@@ -125,8 +135,11 @@ pub fn export_csv(mcap: &Path, out_dir: Option<&Path>) -> Result<Vec<PathBuf>, E
                 Ok(())
             }
             JOINTS_TOPIC => {
-                let value = serde_json::from_slice(data).map_err(|e| e.to_string())?;
-                joints.push(joint_from_json(&value)?);
+                joints.push(
+                    joint_decoder
+                        .get(channel, RecordDecoder::joints)?
+                        .joint(data)?,
+                );
                 Ok(())
             }
             _ => Ok(()),

@@ -600,6 +600,14 @@ fn damaged_but_crc_valid_mcap_files_are_refused() {
             "does not follow the previous node",
         ),
         (
+            "cut",
+            Box::new(|m| {
+                let i = node_positions(m)[10];
+                m[i].data = std::borrow::Cow::Owned(m[i].data[..20].to_vec());
+            }),
+            "node message 11: not a protobuf message: a double runs past its end",
+        ),
+        (
             "no joints",
             Box::new(|m| m.retain(|x| x.channel.topic != "/track/joints")),
             "no /track/joints channel",

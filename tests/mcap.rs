@@ -22,6 +22,10 @@ fn trackprep() -> Command {
 }
 
 fn build_both(input: &Path, out: &Path, compression: &str) {
+    build_both_encoded(input, out, compression, "protobuf");
+}
+
+fn build_both_encoded(input: &Path, out: &Path, compression: &str, encoding: &str) {
     trackprep()
         .arg("build")
         .arg(input)
@@ -30,6 +34,8 @@ fn build_both(input: &Path, out: &Path, compression: &str) {
             "csv,mcap",
             "--compression",
             compression,
+            "--mcap-encoding",
+            encoding,
             "-q",
             "--out",
         ])
@@ -55,23 +61,60 @@ fn python_view(mcap: &Path, nodes: usize) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-#[test]
-fn the_official_python_reader_reads_channels_schemas_counts_and_nodes() {
+/// What the official Python reader sees of table1 written with `encoding`
+/// (protobuf or json): channels, schemas, counts, metadata, and every
+/// decoded node equal to its CSV row.
+fn check_python_view(encoding: &str) {
     let dir = tempfile::tempdir().unwrap();
-    build_both(&data("table1.toml"), dir.path(), "zstd");
+    build_both_encoded(&data("table1.toml"), dir.path(), "zstd", encoding);
     let view = python_view(&dir.path().join("table1.mcap"), 100);
     let ch = &view["channels"];
+    let schema_encoding = if encoding == "json" {
+        "jsonschema"
+    } else {
+        "protobuf"
+    };
     let expect = [
-        ("/track/nodes", "trackprep.Node", 79),
-        ("/track/joints", "trackprep.Joint", 2),
-        ("/track/scene", "foxglove.SceneUpdate", 1),
-        ("/track/frames", "foxglove.PosesInFrame", 1),
-        ("/track/frenet_frames", "foxglove.PosesInFrame", 1),
+        (
+            "/track/nodes",
+            "trackprep.Node",
+            79,
+            schema_encoding,
+            encoding,
+        ),
+        (
+            "/track/joints",
+            "trackprep.Joint",
+            2,
+            schema_encoding,
+            encoding,
+        ),
+        (
+            "/track/scene",
+            "foxglove.SceneUpdate",
+            1,
+            "jsonschema",
+            "json",
+        ),
+        (
+            "/track/frames",
+            "foxglove.PosesInFrame",
+            1,
+            "jsonschema",
+            "json",
+        ),
+        (
+            "/track/frenet_frames",
+            "foxglove.PosesInFrame",
+            1,
+            "jsonschema",
+            "json",
+        ),
     ];
-    for (topic, schema, count) in expect {
+    for (topic, schema, count, schema_encoding, message_encoding) in expect {
         assert_eq!(ch[topic]["schema"], schema, "{topic}");
-        assert_eq!(ch[topic]["schema_encoding"], "jsonschema");
-        assert_eq!(ch[topic]["message_encoding"], "json");
+        assert_eq!(ch[topic]["schema_encoding"], schema_encoding, "{topic}");
+        assert_eq!(ch[topic]["message_encoding"], message_encoding, "{topic}");
         assert_eq!(ch[topic]["count"], count, "{topic} in the statistics");
         assert_eq!(view["counted"][topic], count, "{topic} read");
     }
@@ -89,12 +132,17 @@ fn the_official_python_reader_reads_channels_schemas_counts_and_nodes() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let nodes = view["nodes"].as_array().unwrap();
     assert_eq!(nodes.len(), 79);
+    let mut undefined = 0;
     for (node, line) in nodes.iter().zip(lines) {
+        assert_eq!(node.as_object().unwrap().len(), header.len() + 1);
         for (name, field) in header.iter().zip(line.split(',')) {
             let value = &node[*name];
             match (field.parse::<f64>(), value.as_f64()) {
                 (Ok(a), Some(b)) => assert_eq!(a, b, "{name}"),
-                _ if field.is_empty() => assert!(value.is_null(), "{name} should be null"),
+                _ if field.is_empty() => {
+                    assert!(value.is_null(), "{name} should be null");
+                    undefined += 1;
+                }
                 _ => assert_eq!(value.as_str().unwrap(), field, "{name}"),
             }
         }
@@ -105,14 +153,32 @@ fn the_official_python_reader_reads_channels_schemas_counts_and_nodes() {
             (s * 1e9).round() as u64
         );
     }
+    // The tangent's balance speeds are undefined: absent fields, not zeros.
+    assert!(undefined >= 3 * 31, "{undefined} undefined fields");
 }
 
 #[test]
-fn export_gives_back_the_csv_byte_for_byte_for_every_compression() {
+fn the_official_python_reader_decodes_protobuf_records_with_the_embedded_schema() {
+    check_python_view("protobuf");
+}
+
+#[test]
+fn the_official_python_reader_reads_json_records_against_their_schemas() {
+    check_python_view("json");
+}
+
+#[test]
+fn export_gives_back_the_csv_byte_for_byte_for_every_compression_and_encoding() {
     for input in ["table1.toml", "table1_us.toml", "table1.csv"] {
-        for compression in ["zstd", "lz4", "none"] {
+        for (compression, encoding) in [
+            ("zstd", "protobuf"),
+            ("lz4", "protobuf"),
+            ("none", "protobuf"),
+            ("zstd", "json"),
+            ("none", "json"),
+        ] {
             let dir = tempfile::tempdir().unwrap();
-            build_both(&data(input), dir.path(), compression);
+            build_both_encoded(&data(input), dir.path(), compression, encoding);
             let stem = Path::new(input).file_stem().unwrap().to_str().unwrap();
             let back = dir.path().join("back");
             trackprep()
@@ -128,7 +194,7 @@ fn export_gives_back_the_csv_byte_for_byte_for_every_compression() {
                 let b = std::fs::read(back.join(&file)).unwrap();
                 assert!(
                     a == b,
-                    "{input} ({compression}): {file} differs after export"
+                    "{input} ({compression}, {encoding}): {file} differs after export"
                 );
             }
         }
@@ -292,7 +358,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let input = dir.path().join("gen.csv");
         std::fs::write(&input, trackprep::synthetic::to_csv(&points)).unwrap();
-        let options = OutputOptions { formats: vec![Format::Csv, Format::Mcap], compression: Compression::Zstd };
+        let options = OutputOptions { formats: vec![Format::Csv, Format::Mcap], compression: Compression::Zstd, ..Default::default() };
         let overrides = SettingsOverride { spacing: Some(spacing), ..Default::default() };
         build(&input, &overrides, None, &options).unwrap();
         let back = dir.path().join("back");

@@ -1,8 +1,11 @@
 """Reads an MCAP file with the official Python `mcap` package (not trackprep's
 reader) and prints, as JSON: the header library, the channels with their
 schema name and encodings and message counts, the metadata records, and the
-decoded first N node messages; every message is validated against the JSON
-Schema its channel declares. Used by tests/mcap.rs.
+decoded first N node messages. Every message is decoded with the schema its
+channel declares: JSON messages are validated against their JSON Schema, and
+protobuf messages are decoded by `mcap-protobuf-support` from the
+FileDescriptorSet embedded in the file (no .proto file at hand). Used by
+tests/mcap.rs.
 
     python3 tests/read_mcap.py FILE.mcap [N]
 """
@@ -11,11 +14,22 @@ import sys
 
 import jsonschema
 from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+
+def protobuf_record(message):
+    """A decoded protobuf message as a dict: every field of its descriptor,
+    None where the field is absent (undefined)."""
+    return {
+        field.name: getattr(message, field.name) if message.HasField(field.name) else None
+        for field in message.DESCRIPTOR.fields
+    }
 
 
 def main():
     path = sys.argv[1]
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    protobuf = DecoderFactory()
     with open(path, "rb") as f:
         reader = make_reader(f)
         header = reader.get_header()
@@ -30,15 +44,25 @@ def main():
                 "count": summary.statistics.channel_message_counts.get(cid, 0),
             }
         metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-        nodes, counted, validators = [], {}, {}
+        nodes, counted, decoders = [], {}, {}
         for schema, channel, message in reader.iter_messages():
             counted[channel.topic] = counted.get(channel.topic, 0) + 1
-            # Every message must satisfy the JSON Schema shipped in the file.
-            if schema.id not in validators:
-                validators[schema.id] = jsonschema.Draft202012Validator(json.loads(schema.data))
-            validators[schema.id].validate(json.loads(message.data))
+            if schema.id not in decoders:
+                if channel.message_encoding == "protobuf":
+                    decode = protobuf.decoder_for("protobuf", schema)
+                    decoders[schema.id] = lambda data, decode=decode: protobuf_record(decode(data))
+                else:
+                    # Every JSON message must satisfy the JSON Schema shipped in the file.
+                    validator = jsonschema.Draft202012Validator(json.loads(schema.data))
+
+                    def decode_json(data, validator=validator):
+                        record = json.loads(data)
+                        validator.validate(record)
+                        return record
+
+                    decoders[schema.id] = decode_json
+            record = decoders[schema.id](message.data)
             if channel.topic == "/track/nodes" and len(nodes) < n:
-                record = json.loads(message.data)
                 record["_log_time"] = message.log_time
                 nodes.append(record)
     print(json.dumps({

@@ -219,13 +219,14 @@ fn build<'py>(
 /// Writes the files of `tracks` into `out_dir` as the command line's
 /// `build` does (one output set: all files or none); returns their paths.
 #[pyfunction]
-#[pyo3(signature = (tracks, out_dir, formats, compression="zstd"))]
+#[pyo3(signature = (tracks, out_dir, formats, compression="zstd", mcap_encoding="protobuf"))]
 fn write(
     py: Python<'_>,
     tracks: Vec<Py<TrackHandle>>,
     out_dir: PathBuf,
     formats: Vec<String>,
     compression: &str,
+    mcap_encoding: &str,
 ) -> PyResult<Vec<String>> {
     let mut parsed = Vec::with_capacity(formats.len());
     for f in &formats {
@@ -238,6 +239,12 @@ fn write(
         formats: parsed,
         compression: choice::<Compression>(py, "compression", Some(compression))?
             .expect("a value was given"),
+        mcap_encoding: choice::<trackprep::output::mcap::Encoding>(
+            py,
+            "mcap_encoding",
+            Some(mcap_encoding),
+        )?
+        .expect("a value was given"),
     };
     let inputs: Vec<TrackInput> = tracks.iter().map(|t| t.get().input.clone()).collect();
     let outcomes = py

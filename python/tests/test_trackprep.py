@@ -107,6 +107,10 @@ def test_write_gives_the_cli_files_byte_for_byte(tmp_path):
         "table1.joints.csv", "table1.joints.parquet", "table1.mcap", "table1.nodes.csv", "table1.nodes.parquet"]
     for p in written:
         assert p.read_bytes() == (tmp_path / "cli" / p.name).read_bytes(), p.name
+    cli_build(path, tmp_path / "cli_json", "--format", "mcap", "--mcap-encoding", "json")
+    (json_mcap,) = trackprep.build(path).write(tmp_path / "py_json", formats="mcap", mcap_encoding="json")
+    assert json_mcap.read_bytes() == (tmp_path / "cli_json" / "table1.mcap").read_bytes()
+    assert json_mcap.read_bytes() != (tmp_path / "py" / "table1.mcap").read_bytes()
 
 
 def test_a_dataframe_builds_the_track_its_table_file_builds(tmp_path):

@@ -127,14 +127,21 @@ class Track:
                 joints[name] = pl.Series(name, values, dtype=pl.String)
         return Frames(pl.DataFrame(nodes), pl.DataFrame(joints))
 
-    def write(self, out_dir: Union[str, "os.PathLike[str]"], formats: Sequence[str] = ("csv",), compression: str = "zstd") -> List[Path]:
+    def write(
+        self,
+        out_dir: Union[str, "os.PathLike[str]"],
+        formats: Sequence[str] = ("csv",),
+        compression: str = "zstd",
+        mcap_encoding: str = "protobuf",
+    ) -> List[Path]:
         """Writes the files ``trackprep build`` writes: ``<name>.nodes.csv``
         and ``<name>.joints.csv`` for ``"csv"``, ``<name>.mcap`` for
         ``"mcap"`` (chunks compressed with ``"zstd"``, ``"lz4"`` or
-        ``"none"``), ``<name>.nodes.parquet`` and ``<name>.joints.parquet``
+        ``"none"``; node and joint records as ``"protobuf"`` messages with
+        their schemas embedded, or as ``"json"``), ``<name>.nodes.parquet`` and ``<name>.joints.parquet``
         for ``"parquet"``. All files are written whole or none is; returns
         their paths."""
-        return _write([self._handle], out_dir, formats, compression)
+        return _write([self._handle], out_dir, formats, compression, mcap_encoding)
 
 
 class Build:
@@ -183,16 +190,23 @@ class Build:
         """The only track's nodes and joints as polars DataFrames."""
         return self._only().to_polars()
 
-    def write(self, out_dir: Union[str, "os.PathLike[str]"], formats: Sequence[str] = ("csv",), compression: str = "zstd") -> List[Path]:
+    def write(
+        self,
+        out_dir: Union[str, "os.PathLike[str]"],
+        formats: Sequence[str] = ("csv",),
+        compression: str = "zstd",
+        mcap_encoding: str = "protobuf",
+    ) -> List[Path]:
         """Writes the files of every track, as ``trackprep build`` does for
         the whole source: all or none. Returns their paths."""
-        return _write([t._handle for t in self._tracks], out_dir, formats, compression)
+        return _write([t._handle for t in self._tracks], out_dir, formats, compression, mcap_encoding)
 
 
-def _write(handles, out_dir, formats, compression) -> List[Path]:
+def _write(handles, out_dir, formats, compression, mcap_encoding) -> List[Path]:
     if isinstance(formats, str):
         formats = [formats]
-    return [Path(p) for p in _native.write(handles, os.fspath(out_dir), list(formats), compression)]
+    paths = _native.write(handles, os.fspath(out_dir), list(formats), compression, mcap_encoding)
+    return [Path(p) for p in paths]
 
 
 def build(

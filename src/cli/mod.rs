@@ -118,6 +118,9 @@ pub struct OutputArgs {
     /// MCAP chunk compression.
     #[arg(long, value_name = "ALGORITHM", default_value = "zstd")]
     pub compression: crate::output::mcap::Compression,
+    /// Encoding of the MCAP node and joint records: protobuf (schemas embedded; what Foxglove decodes natively) or json (JSON Schemas; readable as text).
+    #[arg(long, value_name = "ENCODING", default_value = "protobuf")]
+    pub mcap_encoding: crate::output::mcap::Encoding,
 }
 
 impl OutputArgs {
@@ -126,6 +129,7 @@ impl OutputArgs {
         crate::build::OutputOptions {
             formats: self.format.clone(),
             compression: self.compression,
+            mcap_encoding: self.mcap_encoding,
         }
     }
 }

@@ -1,6 +1,7 @@
-//! MCAP node files: node and joint records as JSON messages with JSON Schemas,
-//! the run's settings as metadata, and Foxglove scene messages to look at the
-//! track in Foxglove's 3D panel (SPEC section 4).
+//! MCAP node files: node and joint records as protobuf messages with their
+//! schemas embedded (or, with `--mcap-encoding json`, JSON messages with JSON
+//! Schemas), the run's settings as metadata, and Foxglove scene messages to
+//! look at the track in Foxglove's 3D panel (SPEC section 4).
 //!
 //! Topics:
 //! - `/track/nodes` (`trackprep.Node`): one message per node, fields and units
@@ -10,6 +11,7 @@
 //! - `/track/frames` and `/track/frenet_frames` (`foxglove.PosesInFrame`): the
 //!   nodal track frames A(ψ, θ, φ_linear) and the Frenet frames A(ψ, θ, φ_frenet).
 
+pub mod proto;
 pub mod read;
 pub mod records;
 pub mod scene;
@@ -36,6 +38,35 @@ pub mod foxglove {
     pub const SCENE_UPDATE: &str = include_str!("../../../schemas/foxglove/SceneUpdate.json");
     /// `foxglove.PosesInFrame`.
     pub const POSES_IN_FRAME: &str = include_str!("../../../schemas/foxglove/PosesInFrame.json");
+}
+
+/// How node and joint records are encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Encoding {
+    /// Protobuf messages, their `FileDescriptorSet` embedded as the schema:
+    /// compact, and what Foxglove decodes natively.
+    #[default]
+    Protobuf,
+    /// JSON messages with JSON Schemas: readable as text.
+    Json,
+}
+
+impl Encoding {
+    /// The MCAP message encoding of the record channels.
+    pub fn message_encoding(self) -> &'static str {
+        match self {
+            Encoding::Protobuf => "protobuf",
+            Encoding::Json => "json",
+        }
+    }
+
+    /// The MCAP schema encoding of the record channels.
+    pub fn schema_encoding(self) -> &'static str {
+        match self {
+            Encoding::Protobuf => "protobuf",
+            Encoding::Json => "jsonschema",
+        }
+    }
 }
 
 /// MCAP chunk compression.

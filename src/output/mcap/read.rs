@@ -2,8 +2,10 @@
 //! piece by piece and chunks are decompressed one at a time, so memory does
 //! not grow with the file.
 
+use super::proto::{self, FieldMap};
 use super::records::joint_from_json;
 use super::{JOINTS_TOPIC, NODES_TOPIC};
+use crate::columns::NodeRow;
 use crate::error::{Error, InputError};
 use crate::report::JointRow;
 use mcap::records::Record;
@@ -27,8 +29,87 @@ pub struct ChannelSummary {
     pub schema_encoding: String,
     /// Message encoding.
     pub message_encoding: String,
+    /// The schema's data (a JSON Schema, a `FileDescriptorSet`, …).
+    pub schema_data: Vec<u8>,
     /// Messages read.
     pub messages: u64,
+}
+
+/// How the records of a node or joint channel are decoded: by the
+/// channel's message encoding, with the field numbers of its own schema.
+#[derive(Debug, Clone)]
+pub enum RecordDecoder {
+    /// JSON records.
+    Json,
+    /// Protobuf records, their fields mapped from the channel's `FileDescriptorSet`.
+    Protobuf(FieldMap),
+}
+
+impl RecordDecoder {
+    fn of(
+        channel: &ChannelSummary,
+        map: fn(&[u8]) -> Result<FieldMap, String>,
+    ) -> Result<RecordDecoder, String> {
+        match (
+            channel.message_encoding.as_str(),
+            channel.schema_encoding.as_str(),
+        ) {
+            ("json", _) => Ok(RecordDecoder::Json),
+            ("protobuf", "protobuf") => Ok(RecordDecoder::Protobuf(map(&channel.schema_data)?)),
+            (message, schema) => Err(format!(
+                "message encoding `{}` with schema encoding `{}`: expected protobuf or json records written by trackprep",
+                crate::error::excerpt(message),
+                crate::error::excerpt(schema)
+            )),
+        }
+    }
+
+    /// The decoder of node records on `channel`.
+    pub fn nodes(channel: &ChannelSummary) -> Result<RecordDecoder, String> {
+        RecordDecoder::of(channel, FieldMap::nodes)
+    }
+
+    /// The decoder of joint records on `channel`.
+    pub fn joints(channel: &ChannelSummary) -> Result<RecordDecoder, String> {
+        RecordDecoder::of(channel, FieldMap::joints)
+    }
+
+    /// A node record.
+    pub fn node(&self, data: &[u8]) -> Result<NodeRow, String> {
+        match self {
+            RecordDecoder::Json => serde_json::from_slice(data).map_err(|e| e.to_string()),
+            RecordDecoder::Protobuf(map) => proto::decode_node(data, map),
+        }
+    }
+
+    /// A joint record.
+    pub fn joint(&self, data: &[u8]) -> Result<JointRow, String> {
+        match self {
+            RecordDecoder::Json => {
+                let value = serde_json::from_slice(data).map_err(|e| e.to_string())?;
+                joint_from_json(&value)
+            }
+            RecordDecoder::Protobuf(map) => proto::decode_joint(data, map),
+        }
+    }
+}
+
+/// A decoder made at a channel's first message and kept for the rest.
+#[derive(Debug, Default)]
+pub struct LazyDecoder(Option<RecordDecoder>);
+
+impl LazyDecoder {
+    /// The decoder, made by `make` from `channel` on first use.
+    pub fn get(
+        &mut self,
+        channel: &ChannelSummary,
+        make: fn(&ChannelSummary) -> Result<RecordDecoder, String>,
+    ) -> Result<&RecordDecoder, String> {
+        if self.0.is_none() {
+            self.0 = Some(make(channel)?);
+        }
+        Ok(self.0.as_ref().expect("just made"))
+    }
 }
 
 /// What an MCAP file holds.
@@ -106,13 +187,13 @@ fn invalid(path: &Path, offset: u64, what: impl std::fmt::Display) -> Error {
     .into()
 }
 
-/// Reads every record of `path` in file order, calling `on_message(topic, log_time, data)` for each message.
+/// Reads every record of `path` in file order, calling `on_message(channel, log_time, data)` for each message.
 ///
 /// A corrupt or truncated file, or an error returned by `on_message`, stops the
 /// read with an error naming the file.
 pub fn stream(
     path: &Path,
-    on_message: impl FnMut(&str, u64, &[u8]) -> Result<(), String>,
+    on_message: impl FnMut(&ChannelSummary, u64, &[u8]) -> Result<(), String>,
 ) -> Result<McapSummary, Error> {
     let file = crate::input::file::open_input(path)?;
     stream_from(path, std::io::BufReader::new(file), on_message)
@@ -122,7 +203,7 @@ pub fn stream(
 pub fn stream_from(
     path: &Path,
     mut file: impl Read,
-    mut on_message: impl FnMut(&str, u64, &[u8]) -> Result<(), String>,
+    mut on_message: impl FnMut(&ChannelSummary, u64, &[u8]) -> Result<(), String>,
 ) -> Result<McapSummary, Error> {
     let options = LinearReaderOptions::default()
         .with_prevalidate_chunk_crcs(true)
@@ -131,7 +212,7 @@ pub fn stream_from(
         .with_record_length_limit(RECORD_LIMIT);
     let mut reader = LinearReader::new_with_options(options);
     let mut summary = McapSummary::default();
-    let mut schemas: HashMap<u16, (String, String)> = HashMap::new();
+    let mut schemas: HashMap<u16, (String, String, Vec<u8>)> = HashMap::new();
     let mut channels: HashMap<u16, usize> = HashMap::new();
     let mut offset = 0u64;
     let mut saw_footer = false;
@@ -157,14 +238,15 @@ pub fn stream_from(
                 }
                 match mcap::parse_record(opcode, data).map_err(|e| invalid(path, offset, e))? {
                     Record::Header(h) => summary.library = h.library,
-                    Record::Schema { header, .. } => {
-                        schemas.insert(header.id, (header.name, header.encoding));
+                    Record::Schema { header, data } => {
+                        schemas
+                            .insert(header.id, (header.name, header.encoding, data.into_owned()));
                     }
                     Record::Channel(c) => {
                         if channels.contains_key(&c.id) {
                             continue;
                         }
-                        let (schema, schema_encoding) =
+                        let (schema, schema_encoding, schema_data) =
                             schemas.get(&c.schema_id).cloned().unwrap_or_default();
                         channels.insert(c.id, summary.channels.len());
                         summary.channels.push(ChannelSummary {
@@ -172,6 +254,7 @@ pub fn stream_from(
                             schema,
                             schema_encoding,
                             message_encoding: c.message_encoding,
+                            schema_data,
                             messages: 0,
                         });
                     }
@@ -185,7 +268,7 @@ pub fn stream_from(
                         })?;
                         let channel = &mut summary.channels[i];
                         channel.messages += 1;
-                        on_message(&channel.topic, header.log_time, &data).map_err(|m| {
+                        on_message(channel, header.log_time, &data).map_err(|m| {
                             InputError::new(
                                 path,
                                 0,
@@ -215,10 +298,10 @@ pub fn stream_from(
 /// counted, not decoded), checked with [`check_contents`] and in increasing s.
 pub fn read_joints(path: &Path) -> Result<(McapSummary, Vec<JointRow>), Error> {
     let mut joints: Vec<JointRow> = Vec::new();
-    let summary = stream(path, |topic, _, data| {
-        if topic == JOINTS_TOPIC {
-            let value = serde_json::from_slice(data).map_err(|e| e.to_string())?;
-            let joint = joint_from_json(&value)?;
+    let mut decoder = LazyDecoder::default();
+    let summary = stream(path, |channel, _, data| {
+        if channel.topic == JOINTS_TOPIC {
+            let joint = decoder.get(channel, RecordDecoder::joints)?.joint(data)?;
             if let Some(prev) = joints.last() {
                 if joint.s <= prev.s {
                     return Err(format!(

@@ -2,8 +2,8 @@
 
 use super::records::{joint_schema, joint_to_json, node_schema};
 use super::{
-    foxglove, log_time, log_time_origin, Compression, FRAMES_TOPIC, FRENET_FRAMES_TOPIC,
-    JOINTS_TOPIC, METADATA_NAME, NODES_TOPIC, SCENE_TOPIC,
+    foxglove, log_time, log_time_origin, proto, Compression, Encoding, FRAMES_TOPIC,
+    FRENET_FRAMES_TOPIC, JOINTS_TOPIC, METADATA_NAME, NODES_TOPIC, SCENE_TOPIC,
 };
 use crate::columns::{NodeRow, NODE_COLUMNS};
 use crate::error::Error;
@@ -89,7 +89,7 @@ fn thinned(len: usize, count: usize) -> Vec<usize> {
         .collect()
 }
 
-/// A chunk of node messages as JSON text, with each message's end offset and arc length.
+/// A chunk of encoded node messages, with each message's end offset and arc length.
 struct FormattedChunk {
     text: Vec<u8>,
     ends: Vec<(usize, f64)>,
@@ -113,10 +113,19 @@ fn write_json<W: std::io::Write + std::io::Seek>(
     w.write_to_known_channel(&header, &data)
 }
 
+/// The options of an MCAP file.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct McapOptions {
+    /// Chunk compression.
+    pub compression: Compression,
+    /// Encoding of the node and joint records.
+    pub encoding: Encoding,
+}
+
 /// Writes the MCAP file of a build into `out` (a temporary file; `path` names
 /// it in errors), calling `progress` with the node records written so far.
 ///
-/// Node records are formatted in parallel chunk by chunk and written in
+/// Node records are encoded in parallel chunk by chunk and written in
 /// order, with each joint record just before its node; memory stays bounded
 /// by a few chunks. The writer is finished explicitly so that its errors are
 /// reported, and zstd runs single-threaded so the bytes are the same on every machine.
@@ -124,32 +133,40 @@ pub fn write_mcap(
     mesh: &Mesh<'_>,
     joints: &[JointRow],
     input: &TrackInput,
-    compression: Compression,
+    options: McapOptions,
     path: &Path,
     out: &mut TempWriter,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<McapStats, Error> {
     let err = |e| mcap_error(path, e);
     let mut w = mcap::WriteOptions::new()
-        .compression(compression.to_mcap())
+        .compression(options.compression.to_mcap())
         .compression_threads(0)
         .compression_level(1)
         .chunk_size(Some(CHUNK_SIZE))
         .library(format!("trackprep {}", env!("CARGO_PKG_VERSION")))
         .create(out)
         .map_err(err)?;
+    let encoding = options.encoding;
+    let (node_schema_data, joint_schema_data) = match encoding {
+        Encoding::Protobuf => (proto::node_schema(), proto::joint_schema()),
+        Encoding::Json => (
+            node_schema().to_string().into_bytes(),
+            joint_schema().to_string().into_bytes(),
+        ),
+    };
     let node_schema = w
         .add_schema(
-            "trackprep.Node",
-            "jsonschema",
-            node_schema().to_string().as_bytes(),
+            proto::NODE_MESSAGE,
+            encoding.schema_encoding(),
+            &node_schema_data,
         )
         .map_err(err)?;
     let joint_schema = w
         .add_schema(
-            "trackprep.Joint",
-            "jsonschema",
-            joint_schema().to_string().as_bytes(),
+            proto::JOINT_MESSAGE,
+            encoding.schema_encoding(),
+            &joint_schema_data,
         )
         .map_err(err)?;
     let scene_schema = w
@@ -171,10 +188,20 @@ pub fn write_mcap(
         .map(|c| (format!("unit.{}", c.name), c.unit.to_string()))
         .collect();
     let nodes_ch = w
-        .add_channel(node_schema, NODES_TOPIC, "json", &units)
+        .add_channel(
+            node_schema,
+            NODES_TOPIC,
+            encoding.message_encoding(),
+            &units,
+        )
         .map_err(err)?;
     let joints_ch = w
-        .add_channel(joint_schema, JOINTS_TOPIC, "json", &BTreeMap::new())
+        .add_channel(
+            joint_schema,
+            JOINTS_TOPIC,
+            encoding.message_encoding(),
+            &BTreeMap::new(),
+        )
         .map_err(err)?;
     let scene_ch = w
         .add_channel(scene_schema, SCENE_TOPIC, "json", &BTreeMap::new())
@@ -230,24 +257,42 @@ pub fn write_mcap(
             .map_init(Vec::new, |nodes, range| {
                 nodes.clear();
                 mesh.nodes_into(range.clone(), nodes);
-                let mut text = Vec::with_capacity(nodes.len() * 800);
+                let mut text = Vec::with_capacity(nodes.len() * 260);
                 let mut ends = Vec::with_capacity(nodes.len());
                 for node in nodes.iter() {
-                    serde_json::to_writer(&mut text, &NodeRow::from(node))
-                        .expect("a node serializes");
+                    let row = NodeRow::from(node);
+                    match encoding {
+                        Encoding::Protobuf => proto::encode_node(&row, &mut text),
+                        Encoding::Json => {
+                            serde_json::to_writer(&mut text, &row).expect("a node serializes")
+                        }
+                    }
                     ends.push((text.len(), node.state.s));
                 }
                 FormattedChunk { text, ends }
             })
             .collect()
     };
+    let mut joint_data = Vec::new();
     let mut write_group = |texts: &[FormattedChunk]| -> Result<(), Error> {
         for FormattedChunk { text, ends } in texts {
             let mut start = 0;
             for &(end, s) in ends {
                 while let Some(j) = pending.next_if(|j| j.s <= s) {
                     let t = log_time(j.s, origin);
-                    write_json(&mut w, joints_ch, stats.joints as u32, t, &joint_to_json(j))
+                    joint_data.clear();
+                    match encoding {
+                        Encoding::Protobuf => proto::encode_joint(j, &mut joint_data),
+                        Encoding::Json => serde_json::to_writer(&mut joint_data, &joint_to_json(j))
+                            .expect("JSON values serialize"),
+                    }
+                    let header = MessageHeader {
+                        channel_id: joints_ch,
+                        sequence: stats.joints as u32,
+                        log_time: t,
+                        publish_time: t,
+                    };
+                    w.write_to_known_channel(&header, &joint_data)
                         .map_err(err)?;
                     stats.joints += 1;
                 }
