@@ -1,41 +1,101 @@
 //! Benchmark of `trackprep build` on a generated 100 km main line at 0.1 m
-//! spacing (1,000,000 nodes): compute-only throughput, end-to-end time to a
-//! nodes.csv, MB/s written, and peak memory of the `trackprep` process.
+//! spacing (1,000,000 nodes): compute-only throughput on one and on all
+//! threads; end-to-end time, size, throughput and peak memory of every
+//! output format (CSV, MCAP with protobuf and with JSON records, Parquet) and
+//! of exporting them back to CSV; a copy of the node file's bytes (read,
+//! write, fsync) as the floor for the CSV; and, where a Python with numpy,
+//! pandas and polars is given as `TRACKPREP_PEER_PYTHON`, the numpy + polars
+//! peer (`bench/numpy_baseline.py`) writing the same nodes as CSV and as Parquet.
 //!
-//! `cargo bench --bench build` (add `-- --km 10 --spacing 0.1` to change the size).
+//! `cargo bench --bench build` (add `-- --km 10 --spacing 0.1 --runs 3` to change the size).
+//! Times are the best of the runs; peak RSS is that of the slowest-memory run.
 
 use rayon::prelude::*;
 use std::hint::black_box;
 use std::path::Path;
 use std::process::Command;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use trackprep::input::{read_track, SettingsOverride};
 use trackprep::mesh::Mesh;
 
 mod common;
 use common::*;
 
-/// The best of `runs` runs of `trackprep build INPUT --spacing S --format F --out OUT`.
-fn time_build(runs: usize, input: &Path, spacing: f64, format: &str, out: &Path) -> Duration {
-    best_of(runs, || {
-        let status = Command::new(env!("CARGO_BIN_EXE_trackprep"))
-            .arg("build")
+/// A child process's wall time and peak resident set [MiB].
+struct Run {
+    time: Duration,
+    peak_rss_mib: f64,
+}
+
+/// Runs `cmd` to completion, with its own peak RSS (wait4's rusage of that child alone).
+// wait4 reaps the child, which clippy does not see.
+#[allow(clippy::zombie_processes)]
+fn run_child(cmd: &mut Command) -> Run {
+    let start = Instant::now();
+    let child = cmd.spawn().expect("start the command");
+    let mut status = 0;
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: wait4 writes only into the status and rusage we pass, for our own child.
+    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
+    let time = start.elapsed();
+    assert_eq!(pid, child.id() as libc::pid_t, "wait4");
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "{cmd:?} failed"
+    );
+    Run {
+        time,
+        peak_rss_mib: usage.ru_maxrss as f64 / 1024.0,
+    }
+}
+
+/// The best time and the highest peak RSS of `runs` runs of `make()`.
+fn best_run(runs: usize, mut make: impl FnMut() -> Command) -> Run {
+    let all: Vec<Run> = (0..runs).map(|_| run_child(&mut make())).collect();
+    Run {
+        time: all.iter().map(|r| r.time).min().expect("a run"),
+        peak_rss_mib: all.iter().map(|r| r.peak_rss_mib).fold(0.0, f64::max),
+    }
+}
+
+/// `trackprep build INPUT --spacing S --format F [extra] --out OUT`, best of `runs`.
+fn time_build(
+    runs: usize,
+    input: &Path,
+    spacing: f64,
+    format: &str,
+    extra: &[&str],
+    out: &Path,
+) -> Run {
+    best_run(runs, || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_trackprep"));
+        c.arg("build")
             .arg(input)
             .args(["--spacing", &spacing.to_string(), "--format", format])
+            .args(extra)
             .args(["--quiet", "--out"])
-            .arg(out)
-            .status()
-            .expect("run trackprep");
-        assert!(status.success());
+            .arg(out);
+        c
     })
 }
 
-/// Peak resident set of the largest finished child process, in MiB.
-fn children_peak_rss_mib() -> f64 {
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: getrusage only writes into the struct we pass.
-    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
-    usage.ru_maxrss as f64 / 1024.0
+/// `trackprep export FILE --out OUT`, best of `runs`.
+fn time_export(runs: usize, file: &Path, out: &Path) -> Run {
+    best_run(runs, || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_trackprep"));
+        c.arg("export")
+            .arg(file)
+            .args(["--quiet", "--out"])
+            .arg(out);
+        c
+    })
+}
+
+/// Bytes of `path`.
+fn size(path: &Path) -> u64 {
+    std::fs::metadata(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .len()
 }
 
 fn main() {
@@ -100,79 +160,132 @@ fn main() {
     });
     let rate = |d: Duration| nodes as f64 / d.as_secs_f64();
     println!(
-        "compute only (nodes, no output): 1 thread {:.3} s = {:.2} M nodes/s; all threads {:.3} s = {:.2} M nodes/s",
+        "compute only (nodes, no output): 1 thread {:.3} s = {:.2} M nodes/s; all threads {:.3} s = {:.2} M nodes/s ({:.2}× one thread)",
         one_thread.as_secs_f64(),
         rate(one_thread) / 1e6,
         all_threads.as_secs_f64(),
-        rate(all_threads) / 1e6
+        rate(all_threads) / 1e6,
+        one_thread.as_secs_f64() / all_threads.as_secs_f64()
     );
 
-    // End to end through the binary, as a user runs it: read the CSV, write nodes.csv and joints.csv.
-    let exe = env!("CARGO_BIN_EXE_trackprep");
-    let out = dir.path().join("out");
-    let end_to_end = time_build(runs, &input, spacing, "csv", &out);
-    let bytes = std::fs::metadata(out.join("main_line.nodes.csv"))
-        .expect("nodes.csv")
-        .len();
-    println!(
-        "end to end (trackprep build → nodes.csv): {:.3} s = {:.2} M nodes/s, {:.0} MB written at {:.0} MB/s, peak RSS {:.1} MiB",
-        end_to_end.as_secs_f64(),
-        rate(end_to_end) / 1e6,
-        bytes as f64 / 1e6,
-        bytes as f64 / 1e6 / end_to_end.as_secs_f64(),
-        children_peak_rss_mib()
-    );
-
-    // The same build to MCAP (zstd): node and joint records, scene and frames.
-    let mcap_out = dir.path().join("mcap");
-    let mcap_time = time_build(runs, &input, spacing, "mcap", &mcap_out);
-    let mcap_bytes = std::fs::metadata(mcap_out.join("main_line.mcap"))
-        .expect("main_line.mcap")
-        .len();
-    println!(
-        "end to end (trackprep build --format mcap → main_line.mcap, zstd): {:.3} s = {:.2} M nodes/s, {:.0} MB written at {:.0} MB/s ({:.1}% of the CSV's size), peak RSS {:.1} MiB",
-        mcap_time.as_secs_f64(),
-        rate(mcap_time) / 1e6,
-        mcap_bytes as f64 / 1e6,
-        mcap_bytes as f64 / 1e6 / mcap_time.as_secs_f64(),
-        100.0 * mcap_bytes as f64 / bytes as f64,
-        children_peak_rss_mib()
-    );
-    // The same build to Parquet: typed columns, zstd, byte-stream-split doubles.
-    let parquet_out = dir.path().join("parquet");
-    let parquet_time = time_build(runs, &input, spacing, "parquet", &parquet_out);
-    let parquet_bytes = std::fs::metadata(parquet_out.join("main_line.nodes.parquet"))
-        .expect("main_line.nodes.parquet")
-        .len();
-    println!(
-        "end to end (trackprep build --format parquet → main_line.nodes.parquet, zstd): {:.3} s = {:.2} M nodes/s, {:.0} MB ({:.1}% of the CSV's size), peak RSS of any run so far {:.1} MiB",
-        parquet_time.as_secs_f64(),
-        rate(parquet_time) / 1e6,
-        parquet_bytes as f64 / 1e6,
-        100.0 * parquet_bytes as f64 / bytes as f64,
-        children_peak_rss_mib()
-    );
-    let export_time = best_of(runs, || {
-        let status = Command::new(exe)
-            .arg("export")
-            .arg(mcap_out.join("main_line.mcap"))
-            .args(["--quiet", "--out"])
-            .arg(dir.path().join("export"))
-            .status()
-            .expect("run trackprep");
-        assert!(status.success());
-    });
-    println!(
-        "export (main_line.mcap → nodes.csv, joints.csv): {:.3} s = {:.2} M nodes/s, peak RSS of any run so far {:.1} MiB",
-        export_time.as_secs_f64(),
-        rate(export_time) / 1e6,
-        children_peak_rss_mib()
-    );
-    if let Some(baseline) = std::env::var_os("TRACKPREP_BASELINE_SECONDS") {
-        let s: f64 = baseline.to_string_lossy().parse().expect("seconds");
+    // End to end through the binary, as a user runs it: read the table, write the files.
+    let rate = |d: Duration| nodes as f64 / d.as_secs_f64() / 1e6;
+    let mb = |b: u64| b as f64 / 1e6;
+    let line = |what: &str, r: &Run, bytes: u64| {
         println!(
-            "speed-up over the baseline's {s:.2} s: {:.1}×",
-            s / end_to_end.as_secs_f64()
+            "{what}: {:.3} s = {:.2} M nodes/s, {:.0} MB at {:.0} MB/s, peak RSS {:.1} MiB",
+            r.time.as_secs_f64(),
+            rate(r.time),
+            mb(bytes),
+            mb(bytes) / r.time.as_secs_f64(),
+            r.peak_rss_mib
         );
+    };
+    let out = dir.path().join("csv");
+    let csv = time_build(runs, &input, spacing, "csv", &[], &out);
+    let csv_file = out.join("main_line.nodes.csv");
+    let csv_bytes = size(&csv_file);
+    line(
+        "end to end, trackprep build → nodes.csv + joints.csv",
+        &csv,
+        csv_bytes,
+    );
+
+    // The floor: the same bytes copied and synced, as `cp` + `sync` would.
+    let copy = best_of(runs, || {
+        let to = dir.path().join("copy.csv");
+        let _ = std::fs::remove_file(&to);
+        std::fs::copy(&csv_file, &to).expect("copy");
+        std::fs::File::open(&to)
+            .and_then(|f| f.sync_all())
+            .expect("sync");
+    });
+    std::fs::remove_file(dir.path().join("copy.csv")).expect("remove the copy");
+    println!(
+        "copy of nodes.csv (read, write, fsync): {:.3} s = {:.0} MB/s; the CSV build takes {:.2}× the copy",
+        copy.as_secs_f64(),
+        mb(csv_bytes) / copy.as_secs_f64(),
+        csv.time.as_secs_f64() / copy.as_secs_f64()
+    );
+
+    let mcap_out = dir.path().join("mcap");
+    let mcap = time_build(runs, &input, spacing, "mcap", &[], &mcap_out);
+    let mcap_file = mcap_out.join("main_line.mcap");
+    line(
+        "end to end, --format mcap (protobuf records, zstd)",
+        &mcap,
+        size(&mcap_file),
+    );
+    println!(
+        "  MCAP takes {:.2}× the CSV time, {:.1}% of its size",
+        mcap.time.as_secs_f64() / csv.time.as_secs_f64(),
+        100.0 * size(&mcap_file) as f64 / csv_bytes as f64
+    );
+    let json_out = dir.path().join("mcap_json");
+    let json = time_build(
+        runs,
+        &input,
+        spacing,
+        "mcap",
+        &["--mcap-encoding", "json"],
+        &json_out,
+    );
+    line(
+        "end to end, --format mcap --mcap-encoding json (zstd)",
+        &json,
+        size(&json_out.join("main_line.mcap")),
+    );
+    let parquet_out = dir.path().join("parquet");
+    let parquet = time_build(runs, &input, spacing, "parquet", &[], &parquet_out);
+    let parquet_file = parquet_out.join("main_line.nodes.parquet");
+    line(
+        "end to end, --format parquet (zstd)",
+        &parquet,
+        size(&parquet_file),
+    );
+
+    let export = time_export(runs, &mcap_file, &dir.path().join("export_mcap"));
+    line(
+        "export main_line.mcap → nodes.csv + joints.csv",
+        &export,
+        csv_bytes,
+    );
+    let export_parquet = time_export(runs, &parquet_file, &dir.path().join("export_parquet"));
+    line(
+        "export main_line.nodes.parquet → nodes.csv",
+        &export_parquet,
+        csv_bytes,
+    );
+
+    // The numpy + polars peer, where a Python with numpy, pandas and polars is given.
+    match std::env::var_os("TRACKPREP_PEER_PYTHON") {
+        None => println!(
+            "numpy + polars peer: not run (set TRACKPREP_PEER_PYTHON to a Python with numpy, pandas and polars, e.g. target/python-package-venv/bin/python after python/run-tests.sh)"
+        ),
+        Some(python) => {
+            let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("bench/numpy_baseline.py");
+            for (writer, file, ours, what) in [
+                ("polars-csv", "peer.csv", &csv, "CSV"),
+                ("polars-parquet", "peer.parquet", &parquet, "Parquet"),
+            ] {
+                let to = dir.path().join(file);
+                let peer = best_run(runs, || {
+                    let mut c = Command::new(&python);
+                    c.arg(&script)
+                        .arg(&input)
+                        .args(["--spacing", &spacing.to_string(), "--writer", writer, "--out"])
+                        .arg(&to)
+                        .stdout(std::process::Stdio::null());
+                    c
+                });
+                line(&format!("numpy + polars peer, {writer}"), &peer, size(&to));
+                println!(
+                    "  trackprep's {what} is {:.1}× faster than the peer's, {:.0}% of its size",
+                    peer.time.as_secs_f64() / ours.time.as_secs_f64(),
+                    100.0 * size(&if what == "CSV" { csv_file.clone() } else { parquet_file.clone() }) as f64
+                        / size(&to) as f64
+                );
+            }
+        }
     }
 }

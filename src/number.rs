@@ -3,6 +3,7 @@
 /// Appends `x` in its shortest round-trip form: `0` for ±0, no trailing `.0`,
 /// an exponent where that is shorter (`1e-7`). Non-finite values are written
 /// as an empty field, since they mean "undefined".
+#[inline]
 pub fn push_f64(out: &mut Vec<u8>, x: f64) {
     if x == 0.0 {
         out.push(b'0');
@@ -12,8 +13,49 @@ pub fn push_f64(out: &mut Vec<u8>, x: f64) {
         return;
     }
     let mut buffer = zmij::Buffer::new();
+    let buffer_address = std::ptr::addr_of!(buffer) as usize;
     let text = buffer.format_finite(x).as_bytes();
-    out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
+    let len = match text {
+        [.., b'.', b'0'] => text.len() - 2,
+        _ => text.len(),
+    };
+    if text.as_ptr() as usize != buffer_address || text.len() > ZMIJ_BUFFER {
+        out.extend_from_slice(&text[..len]);
+        return;
+    }
+    push_buffer(out, &buffer, len);
+}
+
+/// The size of a [`zmij::Buffer`]: it is nothing but its bytes.
+const ZMIJ_BUFFER: usize = std::mem::size_of::<zmij::Buffer>();
+const _: () = assert!(ZMIJ_BUFFER == 24);
+
+/// Appends the first `len` bytes of `buffer`, a number zmij formatted from
+/// the buffer's start.
+///
+/// Number formatting is most of the time of a CSV build, and a variable-length
+/// copy is a call into `memmove` for every number: the whole buffer is
+/// copied with one fixed-size move instead, and `len` bytes of it kept.
+#[inline]
+fn push_buffer(out: &mut Vec<u8>, buffer: &zmij::Buffer, len: usize) {
+    debug_assert!(len <= ZMIJ_BUFFER);
+    out.reserve(ZMIJ_BUFFER);
+    let spare = out.spare_capacity_mut();
+    // SAFETY: `buffer` is ZMIJ_BUFFER bytes of `MaybeUninit<u8>` (the size
+    // is asserted above, so its byte array fills it from offset 0), read
+    // through a pointer to the whole buffer and copied as `MaybeUninit`, so
+    // no uninitialized byte is read as a `u8`; `spare` has room for them
+    // (reserved). Only the first `len` bytes are then counted as
+    // initialized: the caller checked that zmij's text starts at the
+    // buffer's start and is at least `len` long.
+    unsafe {
+        std::ptr::copy_nonoverlapping(
+            std::ptr::from_ref(buffer).cast::<std::mem::MaybeUninit<u8>>(),
+            spare.as_mut_ptr(),
+            ZMIJ_BUFFER,
+        );
+        out.set_len(out.len() + len);
+    }
 }
 
 /// Appends `x`, or nothing (an empty field) for `None`.
@@ -59,6 +101,20 @@ mod tests {
         fn reads_back_to_the_same_f64(x in proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL) {
             let text = format_f64(x);
             prop_assert_eq!(text.parse::<f64>().unwrap(), x);
+        }
+
+        /// The fixed-size copy appends exactly zmij's text, after what is already there.
+        #[test]
+        fn appends_zmij_text_without_its_point_zero(
+            x in proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL,
+            before in proptest::collection::vec(proptest::num::u8::ANY, 0..40),
+        ) {
+            let mut out = before.clone();
+            push_f64(&mut out, x);
+            let expected = zmij::Buffer::new().format_finite(x).to_string();
+            let expected = expected.strip_suffix(".0").unwrap_or(&expected);
+            prop_assert_eq!(&out[..before.len()], &before[..]);
+            prop_assert_eq!(std::str::from_utf8(&out[before.len()..]).unwrap(), expected);
         }
     }
 }

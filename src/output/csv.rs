@@ -14,6 +14,7 @@ use crate::mesh::Mesh;
 use crate::report::{quantity_index, JointRow, QUANTITIES, SIDES};
 use rayon::prelude::*;
 use std::io::{self, BufRead, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// The key columns that start every joints report, before the quantities.
@@ -58,14 +59,40 @@ pub struct WriteStats {
 /// Writes the node file of `mesh`: chunks are computed and formatted in
 /// parallel, a few at a time, and written in order, so memory stays bounded
 /// whatever the node count and the bytes do not depend on the thread count.
-pub fn write_nodes(mesh: &Mesh<'_>, out: &mut dyn Write) -> io::Result<WriteStats> {
+pub fn write_nodes(mesh: &Mesh<'_>, out: &mut (dyn Write + Send)) -> io::Result<WriteStats> {
     write_nodes_with_progress(mesh, out, &|_| {})
 }
 
+/// Bytes reserved per node row: more than its longest form (27 fields of at
+/// most 24 bytes and their separators), so a row is never reallocated.
+const ROW_RESERVE: usize = 27 * 25 + 8;
+
+/// Formats the chunks `group` into `texts` (one text per chunk), in
+/// parallel. The texts' buffers are reused from group to group, so their
+/// pages are not faulted in afresh for every chunk.
+fn format_group(mesh: &Mesh<'_>, group: &[Range<usize>], texts: &mut Vec<Vec<u8>>) {
+    texts.resize_with(group.len(), Vec::new);
+    group
+        .par_iter()
+        .zip(texts.par_iter_mut())
+        .for_each_init(Vec::new, |nodes, (range, text)| {
+            nodes.clear();
+            text.clear();
+            mesh.nodes_into(range.clone(), nodes);
+            for node in nodes.iter() {
+                text.reserve(ROW_RESERVE);
+                NodeRow::from(node).push_csv(text);
+            }
+        });
+}
+
 /// [`write_nodes`], calling `progress` with the number of rows written so far after each chunk.
+///
+/// The write of one group of chunks overlaps the formatting of the next,
+/// so the copy into the file costs no time of its own while a core is free.
 pub fn write_nodes_with_progress(
     mesh: &Mesh<'_>,
-    out: &mut dyn Write,
+    out: &mut (dyn Write + Send),
     progress: &(dyn Fn(u64) + Sync),
 ) -> io::Result<WriteStats> {
     let mut stats = WriteStats::default();
@@ -75,25 +102,36 @@ pub fn write_nodes_with_progress(
     stats.bytes += header.len() as u64 + 1;
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
     let batch = (rayon::current_num_threads() * 2).max(2);
-    for group in ranges.chunks(batch) {
-        let texts: Vec<Vec<u8>> = group
-            .par_iter()
-            .map_init(Vec::new, |nodes, range| {
-                nodes.clear();
-                mesh.nodes_into(range.clone(), nodes);
-                let mut text = Vec::with_capacity(nodes.len() * 500);
-                for node in nodes.iter() {
-                    NodeRow::from(node).push_csv(&mut text);
+    let mut groups = ranges.chunks(batch);
+    let (mut current, mut next) = (Vec::new(), Vec::new());
+    let mut current_group = groups.next();
+    if let Some(group) = current_group {
+        format_group(mesh, group, &mut current);
+    }
+    while let Some(group) = current_group {
+        let next_group = groups.next();
+        let write = |out: &mut (dyn Write + Send)| -> io::Result<()> {
+            for text in &current[..group.len()] {
+                out.write_all(text)?;
+            }
+            Ok(())
+        };
+        let ((), written) = rayon::join(
+            || {
+                if let Some(g) = next_group {
+                    format_group(mesh, g, &mut next);
                 }
-                text
-            })
-            .collect();
-        for (text, range) in texts.iter().zip(group) {
-            out.write_all(text)?;
+            },
+            || write(&mut *out),
+        );
+        written?;
+        for (text, range) in current.iter().zip(group) {
             stats.bytes += text.len() as u64;
             stats.rows += range.len();
         }
         progress(stats.rows as u64);
+        std::mem::swap(&mut current, &mut next);
+        current_group = next_group;
     }
     Ok(stats)
 }
