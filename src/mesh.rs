@@ -7,6 +7,7 @@
 //! writes the same bytes as a sequential one, and memory does not grow with
 //! the number of nodes.
 
+use crate::geometry::segment::NodeMemo;
 use crate::geometry::{Limit, SegmentKind, State, Track};
 use nalgebra::Vector3;
 use std::ops::Range;
@@ -165,12 +166,17 @@ impl<'a> Mesh<'a> {
         let g = self.track.settings().gravity;
         let segments = self.track.segments();
         let (mut k, mut j) = self.locate(range.start);
+        out.reserve(range.len());
         // Running position and heading for integrated segments, with the t they are at.
         let mut base = Vector3::zeros();
         let mut offset = Vector3::zeros();
         let mut psi = f64::NAN;
         let mut at_t = f64::NAN;
+        // The segment the running values belong to (none yet), and what it has in closed form.
         let mut at_segment = usize::MAX;
+        let mut closed_heading = false;
+        let mut closed_position = false;
+        let mut memo = NodeMemo::default();
         for _ in range {
             let seg = &segments[k];
             let n = self.intervals[k];
@@ -181,7 +187,10 @@ impl<'a> Mesh<'a> {
                 j as f64 * (seg.length() / n as f64)
             };
             let fresh = at_segment != k;
-            let closed_heading = seg.heading_is_closed_form();
+            if fresh {
+                closed_heading = seg.heading_is_closed_form();
+                closed_position = seg.position_is_closed_form();
+            }
             let psi_here = if j == 0 {
                 seg.psi_start
             } else if is_end || closed_heading || fresh {
@@ -191,14 +200,14 @@ impl<'a> Mesh<'a> {
             };
             let position = if j == 0 {
                 seg.position_start
-            } else if is_end || seg.position_is_closed_form() {
-                seg.position_at(t)
+            } else if is_end || closed_position {
+                seg.position_memo(t, &mut memo)
             } else if fresh {
-                base = seg.position_at(t);
+                base = seg.position_memo(t, &mut memo);
                 offset = Vector3::zeros();
                 base
             } else {
-                offset += seg.displacement_from(at_t, t, psi);
+                offset += seg.displacement_memo(at_t, t, psi, &mut memo);
                 base + offset
             };
             if j == 0 {
@@ -211,7 +220,7 @@ impl<'a> Mesh<'a> {
             let limit = if is_end { Limit::Left } else { Limit::Right };
             out.push(Node {
                 position: position.into(),
-                state: seg.state_with_heading(t, psi_here, limit, g),
+                state: seg.state_memo(t, psi_here, limit, g, &mut memo),
                 segment: k,
                 kind: seg.kind,
             });

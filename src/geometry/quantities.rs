@@ -31,6 +31,69 @@ impl Angle {
     }
 }
 
+/// The last [`Angle`] made, so that a run of points sharing an angle (θ on
+/// a constant grade, φ_t on a curve, ψ on a tangent) evaluates its sine and
+/// cosine once. It compares the bits of the value, so it returns exactly
+/// what [`Angle::new`] returns.
+#[derive(Debug, Clone, Copy)]
+pub struct AngleMemo {
+    last: Angle,
+}
+
+impl Default for AngleMemo {
+    fn default() -> AngleMemo {
+        AngleMemo {
+            last: Angle::new(0.0),
+        }
+    }
+}
+
+impl AngleMemo {
+    /// [`Angle::new`] of `value`, from the memo if it holds the same bits.
+    #[inline(always)]
+    pub fn angle(&mut self, value: f64) -> Angle {
+        if value.to_bits() != self.last.value.to_bits() {
+            // Returned as computed, not read back: a read of what was just
+            // stored stalls where the stores cannot forward to it.
+            let angle = Angle::new(value);
+            self.last = angle;
+            return angle;
+        }
+        self.last
+    }
+}
+
+/// The last `value.cos()` computed, as [`AngleMemo`] for a cosine alone
+/// (kept apart so that it is `cos` itself, whatever `sin_cos` calls).
+#[derive(Debug, Clone, Copy)]
+pub struct CosMemo {
+    value: f64,
+    cos: f64,
+}
+
+impl Default for CosMemo {
+    fn default() -> CosMemo {
+        CosMemo {
+            value: 0.0,
+            cos: 0f64.cos(),
+        }
+    }
+}
+
+impl CosMemo {
+    /// `value.cos()`, from the memo if it holds the same bits.
+    #[inline(always)]
+    pub fn cos(&mut self, value: f64) -> f64 {
+        if value.to_bits() != self.value.to_bits() {
+            let cos = value.cos();
+            self.value = value;
+            self.cos = cos;
+            return cos;
+        }
+        self.cos
+    }
+}
+
 /// Frenet bank angle φ = atan(−C_V / (C_H cos²θ)) (P1-9).
 ///
 /// Where C_H = 0 it is the one-sided limit of SPEC section 2: φ = 0 if also

@@ -4,10 +4,10 @@
 //! position in closed form where they exist (SPEC section 2).
 
 use super::alignment::Stationing;
-use super::frame::{normal_of, quaternion_of};
+use super::frame::{normal_of, quaternion_components};
 use super::laws::{Cant, Horizontal, Vertical, VerticalState};
 use super::quadrature::{gauss_legendre, sin_minus_x_cos, sinc};
-use super::quantities::{self, Angle};
+use super::quantities::{self, Angle, AngleMemo, CosMemo};
 use nalgebra::Vector3;
 
 /// What a segment is, by its horizontal curvature (SPEC section 1).
@@ -178,6 +178,11 @@ struct Linear {
     c_v: f64,
     phi_slope: f64,
     length: f64,
+    /// C_H, θ and cos θ at t = 0, as `c_h(0.0)`, `theta(0.0)` and its `cos()`
+    /// give them: the heading from the start needs them at every node.
+    c_h_start: f64,
+    theta_start: f64,
+    cos_theta_start: f64,
 }
 
 impl Linear {
@@ -196,6 +201,254 @@ impl Linear {
 
     fn theta(&self, t: f64) -> f64 {
         self.lerp(self.theta, self.c_v, t)
+    }
+
+    /// ψ(t) − ψ(0): [`Segment::heading_change`]`(0.0, t)` with its values
+    /// at t = 0 taken from the segment rather than recomputed, so the same
+    /// bits. On a tangent (C_H = 0 throughout) the change is a signed zero,
+    /// so `psi_start + change` is `psi_start` unless `psi_start` is a zero.
+    #[inline]
+    fn heading_from_start(&self, psi_start: f64, t: f64) -> f64 {
+        if self.c_h_start == 0.0 && self.c_h_slope == 0.0 && psi_start != 0.0 {
+            return psi_start;
+        }
+        let (a, b, length) = (self.c_h_start, self.c_h_slope, t - 0.0);
+        let change = if self.c_v == 0.0 {
+            // clothoid_heading's c = 0 form, with cos θ0 known.
+            self.cos_theta_start * length * (a + b * length / 2.0)
+        } else {
+            Segment::clothoid_heading(a, b, self.theta_start, self.c_v, length)
+        };
+        psi_start + change
+    }
+}
+
+/// The sines and cosines, Frenet bank angle and frame of the last node,
+/// carried from node to node by [`crate::mesh::Mesh`]: where consecutive
+/// nodes share an angle (θ on a constant grade, φ_t on a curve, ψ and
+/// everything else on a tangent) it is evaluated once. Every entry is
+/// keyed on the bits of its arguments, so a node's values are the same
+/// bits with or without it.
+#[derive(Debug, Clone)]
+pub(crate) struct NodeMemo {
+    /// θ in the middle of a displacement interval.
+    theta_mid: AngleMemo,
+    /// ψ at a tangent's start.
+    psi_start: AngleMemo,
+    /// cos θ inside a displacement quadrature.
+    cos_theta: CosMemo,
+    /// cos θ as dt/ds of horizontal stationing.
+    per_s: CosMemo,
+    psi: AngleMemo,
+    local: LocalMemo,
+    frame: FrameMemo,
+}
+
+/// The values of the last node that do not depend on its heading.
+#[derive(Debug, Clone)]
+struct LocalMemo {
+    theta: AngleMemo,
+    phi_t: AngleMemo,
+    /// φ_frenet of (C_H, C_V, θ, σ).
+    phi_frenet_key: [f64; 4],
+    phi_frenet: Angle,
+    /// C_H, C_H', θ, C_V, C_V', φ_t, φ_t', σ and g.
+    key: [f64; 9],
+    local: Local,
+}
+
+/// The quaternion of the last node's (ψ, θ, φ_t).
+#[derive(Debug, Clone)]
+struct FrameMemo {
+    key: [f64; 3],
+    quaternion: [f64; 4],
+}
+
+/// The values of a node that do not depend on its heading.
+#[derive(Debug, Clone, Copy)]
+struct Local {
+    theta: Angle,
+    phi_frenet: Angle,
+    phi_t: Angle,
+    kappa: f64,
+    tau_frenet: f64,
+    tau_linear: f64,
+    n_z_linear: f64,
+    balance_speed_frenet: Option<f64>,
+    balance_speed_linear: Option<f64>,
+    balance_speed_track: Option<f64>,
+}
+
+/// Whether `a` and `b` are the same bits. Compared one by one on values
+/// already in registers: a key array built on the stack and compared as a
+/// whole stalls on store-to-load forwarding.
+#[inline(always)]
+fn same_bits(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits()
+}
+
+impl Default for NodeMemo {
+    fn default() -> NodeMemo {
+        let zero = Angle::new(0.0);
+        let mut local = LocalMemo {
+            theta: AngleMemo::default(),
+            phi_t: AngleMemo::default(),
+            phi_frenet_key: [0.0, 0.0, 0.0, 1.0],
+            phi_frenet: Angle::new(quantities::phi_frenet(0.0, 0.0, &zero, 1.0)),
+            key: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            local: Local {
+                theta: zero,
+                phi_frenet: zero,
+                phi_t: zero,
+                kappa: 0.0,
+                tau_frenet: 0.0,
+                tau_linear: 0.0,
+                n_z_linear: 0.0,
+                balance_speed_frenet: None,
+                balance_speed_linear: None,
+                balance_speed_track: None,
+            },
+        };
+        // The values of its initial key, computed as for any other.
+        let [c_h, c_h_rate, theta, c_v, c_v_rate, phi, phi_rate, sigma, g] = local.key;
+        local.refresh(c_h, c_h_rate, theta, c_v, c_v_rate, phi, phi_rate, sigma, g);
+        NodeMemo {
+            theta_mid: AngleMemo::default(),
+            psi_start: AngleMemo::default(),
+            cos_theta: CosMemo::default(),
+            per_s: CosMemo::default(),
+            psi: AngleMemo::default(),
+            local,
+            frame: FrameMemo {
+                key: [0.0; 3],
+                quaternion: quaternion_components(&zero, &zero, &zero),
+            },
+        }
+    }
+}
+
+impl LocalMemo {
+    /// The Frenet bank angle with its sine and cosine.
+    #[inline]
+    fn phi_frenet(&mut self, c_h: f64, c_v: f64, theta: &Angle, sigma: f64) -> Angle {
+        let k = &self.phi_frenet_key;
+        if !(same_bits(c_h, k[0])
+            && same_bits(c_v, k[1])
+            && same_bits(theta.value, k[2])
+            && same_bits(sigma, k[3]))
+        {
+            let phi = Angle::new(quantities::phi_frenet(c_h, c_v, theta, sigma));
+            self.phi_frenet_key = [c_h, c_v, theta.value, sigma];
+            self.phi_frenet = phi;
+            return phi;
+        }
+        self.phi_frenet
+    }
+
+    /// The values of a node that do not depend on its heading.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn get(
+        &mut self,
+        c_h: f64,
+        c_h_rate: f64,
+        v: &VerticalState,
+        phi_linear: f64,
+        phi_linear_rate: f64,
+        sigma: f64,
+        gravity: f64,
+    ) -> &Local {
+        let k = &self.key;
+        let hit = same_bits(c_h, k[0])
+            && same_bits(c_h_rate, k[1])
+            && same_bits(v.theta, k[2])
+            && same_bits(v.c_v, k[3])
+            && same_bits(v.c_v_rate, k[4])
+            && same_bits(phi_linear, k[5])
+            && same_bits(phi_linear_rate, k[6])
+            && same_bits(sigma, k[7])
+            && same_bits(gravity, k[8]);
+        if !hit {
+            self.refresh(
+                c_h,
+                c_h_rate,
+                v.theta,
+                v.c_v,
+                v.c_v_rate,
+                phi_linear,
+                phi_linear_rate,
+                sigma,
+                gravity,
+            );
+        }
+        &self.local
+    }
+
+    /// The entry of [`LocalMemo::get`] for new values. Inlined, so that the
+    /// caller takes the new values from registers rather than reading back
+    /// what was just stored.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn refresh(
+        &mut self,
+        c_h: f64,
+        c_h_rate: f64,
+        theta: f64,
+        c_v: f64,
+        c_v_rate: f64,
+        phi_linear: f64,
+        phi_linear_rate: f64,
+        sigma: f64,
+        gravity: f64,
+    ) {
+        self.key = [
+            c_h,
+            c_h_rate,
+            theta,
+            c_v,
+            c_v_rate,
+            phi_linear,
+            phi_linear_rate,
+            sigma,
+            gravity,
+        ];
+        // Each angle's sine and cosine once, shared by every quantity below.
+        let theta = self.theta.angle(theta);
+        let phi_frenet = self.phi_frenet(c_h, c_v, &theta, sigma);
+        let phi_t = self.phi_t.angle(phi_linear);
+        let kappa = quantities::kappa(c_h, c_v, &theta, &phi_frenet);
+        let psi_rate = quantities::heading_rate(c_h, &theta);
+        let phi_rate = quantities::phi_frenet_rate(c_h, c_h_rate, c_v, c_v_rate, &theta);
+        self.local = Local {
+            theta,
+            phi_frenet,
+            phi_t,
+            kappa,
+            tau_frenet: quantities::torsion(psi_rate, &theta, phi_rate),
+            tau_linear: quantities::torsion(psi_rate, &theta, phi_linear_rate),
+            n_z_linear: quantities::normal_z(&theta, &phi_t),
+            balance_speed_frenet: quantities::balance_speed(gravity, &theta, &phi_frenet, kappa),
+            balance_speed_linear: quantities::balance_speed(gravity, &theta, &phi_t, kappa),
+            balance_speed_track: quantities::balance_speed_track(gravity, &phi_t, c_h),
+        };
+    }
+}
+
+impl FrameMemo {
+    /// The track frame's quaternion.
+    #[inline(always)]
+    fn quaternion(&mut self, psi: &Angle, theta: &Angle, phi_t: &Angle) -> [f64; 4] {
+        let k = &self.key;
+        if !(same_bits(psi.value, k[0])
+            && same_bits(theta.value, k[1])
+            && same_bits(phi_t.value, k[2]))
+        {
+            let q = quaternion_components(psi, theta, phi_t);
+            self.key = [psi.value, theta.value, phi_t.value];
+            self.quaternion = q;
+            return q;
+        }
+        self.quaternion
     }
 }
 
@@ -238,7 +491,7 @@ impl Segment {
                 vertical.at(stations[1]).theta,
             );
             let (p0, p1) = (cant.bank(stations[0]).0, cant.bank(stations[1]).0);
-            Linear {
+            let mut lin = Linear {
                 c_h: [c0, c1],
                 theta: [t0, t1],
                 phi: [p0, p1],
@@ -246,7 +499,14 @@ impl Segment {
                 c_v: vertical.arc_in_s().map_or(0.0, |(_, c)| c),
                 phi_slope: (p1 - p0) / length,
                 length,
-            }
+                c_h_start: 0.0,
+                theta_start: 0.0,
+                cos_theta_start: 0.0,
+            };
+            lin.c_h_start = lin.c_h(0.0);
+            lin.theta_start = lin.theta(0.0);
+            lin.cos_theta_start = lin.theta_start.cos();
+            lin
         });
         let mut segment = Segment {
             index,
@@ -404,8 +664,12 @@ impl Segment {
     }
 
     /// Heading ψ at distance `t` from the start.
+    #[inline]
     pub fn psi_at(&self, t: f64) -> f64 {
-        self.psi_start + self.heading_change(0.0, t)
+        match &self.linear {
+            Some(lin) => lin.heading_from_start(self.psi_start, t),
+            None => self.psi_start + self.heading_change(0.0, t),
+        }
     }
 
     /// Panels over [ta, tb] so that a phase rate of `rate` [rad/m] moves at most [`PANEL_PHASE`] per panel.
@@ -441,9 +705,35 @@ impl Segment {
     /// stations), and otherwise Gauss–Legendre on panels over which the
     /// heading turns by at most 0.5 rad.
     pub fn displacement_from(&self, ta: f64, tb: f64, psi_a: f64) -> Vector3<f64> {
-        if let Some(lin) = &self.linear {
-            return self.linear_displacement(lin, ta, tb);
+        self.displacement_memo(ta, tb, psi_a, &mut NodeMemo::default())
+    }
+
+    /// [`Segment::displacement_from`] with the sines and cosines of the last
+    /// node in `memo`. P1's segment is inlined into the mesh's loop, the
+    /// general laws are a call.
+    #[inline(always)]
+    pub(crate) fn displacement_memo(
+        &self,
+        ta: f64,
+        tb: f64,
+        psi_a: f64,
+        memo: &mut NodeMemo,
+    ) -> Vector3<f64> {
+        match &self.linear {
+            Some(lin) => self.linear_displacement(lin, ta, tb, memo),
+            None => self.general_displacement(ta, tb, psi_a, memo),
         }
+    }
+
+    /// [`Segment::displacement_memo`] of a segment that is not P1's.
+    #[inline(never)]
+    fn general_displacement(
+        &self,
+        ta: f64,
+        tb: f64,
+        psi_a: f64,
+        memo: &mut NodeMemo,
+    ) -> Vector3<f64> {
         let (sa, sb) = (self.station_at(ta), self.station_at(tb));
         let dz = self.vertical.rise(sa, sb);
         let closed_heading = self.heading_is_closed_form();
@@ -486,8 +776,8 @@ impl Segment {
                             })[0]
                         }
                     };
-                    let (sp, cp) = self.psi_start.sin_cos();
-                    return Vector3::new(cp * horizontal, sp * horizontal, dz);
+                    let psi = memo.psi_start.angle(self.psi_start);
+                    return Vector3::new(psi.cos * horizontal, psi.sin * horizontal, dz);
                 }
                 if self.kind == SegmentKind::Curve && self.vertical.is_straight() {
                     let ct = self.vertical.at(sa).theta.cos();
@@ -510,18 +800,25 @@ impl Segment {
     /// [`Segment::displacement_from`] of P1's segment: z and, for tangents and
     /// curves of constant θ, x and y in closed form; otherwise Gauss–Legendre
     /// on panels over which the heading turns by at most 0.5 rad.
-    fn linear_displacement(&self, lin: &Linear, ta: f64, tb: f64) -> Vector3<f64> {
+    #[inline(always)]
+    fn linear_displacement(
+        &self,
+        lin: &Linear,
+        ta: f64,
+        tb: f64,
+        memo: &mut NodeMemo,
+    ) -> Vector3<f64> {
         let c = lin.c_v;
         let half = (tb - ta) / 2.0;
-        let theta_mid = lin.theta[0] + c * (ta + half);
-        let (st_mid, ct_mid) = theta_mid.sin_cos();
+        let theta_mid = memo.theta_mid.angle(lin.theta[0] + c * (ta + half));
+        let (st_mid, ct_mid) = (theta_mid.sin, theta_mid.cos);
         let sc = sinc(c * half);
         let dz = 2.0 * half * st_mid * sc;
         match self.kind {
             SegmentKind::Tangent => {
                 let horizontal = 2.0 * half * ct_mid * sc;
-                let (sp, cp) = self.psi_start.sin_cos();
-                Vector3::new(cp * horizontal, sp * horizontal, dz)
+                let psi = memo.psi_start.angle(self.psi_start);
+                Vector3::new(psi.cos * horizontal, psi.sin * horizontal, dz)
             }
             SegmentKind::Curve if c == 0.0 => {
                 let k = lin.c_h[0] * ct_mid;
@@ -535,7 +832,7 @@ impl Segment {
                 let panels = self.panels(ta, tb, rate);
                 let [dx, dy] = gauss_legendre(ta, tb, panels, |v| {
                     let (sp, cp) = self.psi_at(v).sin_cos();
-                    let ct = (lin.theta[0] + c * v).cos();
+                    let ct = memo.cos_theta.cos(lin.theta[0] + c * v);
                     [cp * ct, sp * ct]
                 });
                 Vector3::new(dx, dy, dz)
@@ -573,12 +870,33 @@ impl Segment {
 
     /// Position at distance `t` from the start, integrated from the segment start.
     pub fn position_at(&self, t: f64) -> Vector3<f64> {
-        self.position_start + self.displacement_from(0.0, t, self.psi_start)
+        self.position_memo(t, &mut NodeMemo::default())
+    }
+
+    /// [`Segment::position_at`] with the sines and cosines of the last node in `memo`.
+    #[inline(always)]
+    pub(crate) fn position_memo(&self, t: f64, memo: &mut NodeMemo) -> Vector3<f64> {
+        self.position_start + self.displacement_memo(0.0, t, self.psi_start, memo)
     }
 
     /// The SPEC quantities at distance `t` from the start with heading `psi`,
     /// taking the `limit` side where φ_frenet is discontinuous (C_H = 0 with C_V ≠ 0).
     pub fn state_with_heading(&self, t: f64, psi: f64, limit: Limit, gravity: f64) -> State {
+        self.state_memo(t, psi, limit, gravity, &mut NodeMemo::default())
+    }
+
+    /// [`Segment::state_with_heading`] with the angles of the last node in
+    /// `memo`. Always inlined, so that the mesh writes the state straight
+    /// into its node rather than copying it there.
+    #[inline(always)]
+    pub(crate) fn state_memo(
+        &self,
+        t: f64,
+        psi: f64,
+        limit: Limit,
+        gravity: f64,
+        memo: &mut NodeMemo,
+    ) -> State {
         let station = self.station_at(t);
         let (v, c_h, c_h_rate, phi_linear, phi_linear_rate, sigma) = match &self.linear {
             Some(lin) => {
@@ -601,7 +919,7 @@ impl Segment {
                 // Rates per station unit become rates per metre of arc: dt/ds = cos θ for horizontal stations.
                 let per_s = match self.stationing {
                     Stationing::Arc => 1.0,
-                    Stationing::Horizontal => v.theta.cos(),
+                    Stationing::Horizontal => memo.per_s.cos(v.theta),
                 };
                 let (phi, phi_rate) = self.cant.bank(station);
                 (
@@ -614,34 +932,38 @@ impl Segment {
                 )
             }
         };
-        // Each angle's sine and cosine once, shared by every quantity below.
-        let theta = Angle::new(v.theta);
-        let phi_frenet = Angle::new(quantities::phi_frenet(c_h, v.c_v, &theta, sigma));
-        let phi_t = Angle::new(phi_linear);
-        let kappa = quantities::kappa(c_h, v.c_v, &theta, &phi_frenet);
-        let psi_rate = quantities::heading_rate(c_h, &theta);
-        let phi_rate = quantities::phi_frenet_rate(c_h, c_h_rate, v.c_v, v.c_v_rate, &theta);
-        let psi_angle = Angle::new(psi);
-        let n = normal_of(&psi_angle, &theta, &phi_frenet);
-        let q = quaternion_of(&psi_angle, &theta, &phi_t);
+        let psi_angle = memo.psi.angle(psi);
+        let local = memo.local.get(
+            c_h,
+            c_h_rate,
+            &v,
+            phi_linear,
+            phi_linear_rate,
+            sigma,
+            gravity,
+        );
+        let n = normal_of(&psi_angle, &local.theta, &local.phi_frenet);
+        let quaternion = memo
+            .frame
+            .quaternion(&psi_angle, &local.theta, &local.phi_t);
         State {
             s: self.s_at(t),
             station,
             psi,
             theta: v.theta,
-            phi_frenet: phi_frenet.value,
+            phi_frenet: local.phi_frenet.value,
             phi_linear,
             c_h,
             c_v: v.c_v,
-            kappa,
-            tau_frenet: quantities::torsion(psi_rate, &theta, phi_rate),
-            tau_linear: quantities::torsion(psi_rate, &theta, phi_linear_rate),
+            kappa: local.kappa,
+            tau_frenet: local.tau_frenet,
+            tau_linear: local.tau_linear,
             normal: [n.x, n.y, n.z],
-            n_z_linear: quantities::normal_z(&theta, &phi_t),
-            balance_speed_frenet: quantities::balance_speed(gravity, &theta, &phi_frenet, kappa),
-            balance_speed_linear: quantities::balance_speed(gravity, &theta, &phi_t, kappa),
-            balance_speed_track: quantities::balance_speed_track(gravity, &phi_t, c_h),
-            quaternion: [q.w, q.i, q.j, q.k],
+            n_z_linear: local.n_z_linear,
+            balance_speed_frenet: local.balance_speed_frenet,
+            balance_speed_linear: local.balance_speed_linear,
+            balance_speed_track: local.balance_speed_track,
+            quaternion,
             c_h_rate,
             phi_linear_rate,
         }
