@@ -138,13 +138,65 @@ fn put_text(out: &mut Vec<u8>, number: u32, text: &str) {
     out.extend_from_slice(text.as_bytes());
 }
 
-/// Appends node record `row` as a `trackprep.Node` message.
-pub fn encode_node(row: &NodeRow, out: &mut Vec<u8>) {
-    for (i, &v) in row.values.iter().enumerate() {
-        put_number(out, i as u32 + 1, Some(v));
+/// The most bytes a node message takes: per double a key of at most 2
+/// bytes and 8 bytes; the segment's key and varint; the kind's key, length and name.
+const MAX_NODE_MESSAGE: usize = NUMBER_COLUMNS * 10 + 2 + 10 + 2 + 1 + 8;
+
+/// The key of field `number` with wire type `wire` as varint bytes, and how
+/// many of them there are (fields below 2048 fit in two).
+const fn key(number: usize, wire: WireType) -> ([u8; 2], usize) {
+    let v = (number << 3) | wire as usize;
+    assert!(v < 1 << 14);
+    if v < 0x80 {
+        ([v as u8, 0], 1)
+    } else {
+        ([((v & 0x7f) | 0x80) as u8, (v >> 7) as u8], 2)
     }
-    put_uint(out, NUMBER_COLUMNS as u32 + 1, row.segment as u64);
-    put_text(out, NUMBER_COLUMNS as u32 + 2, row.kind.name());
+}
+
+/// The keys of the node message's numeric fields (field n+1 = column n).
+const NUMBER_KEYS: [([u8; 2], usize); NUMBER_COLUMNS] = {
+    let mut keys = [([0; 2], 0); NUMBER_COLUMNS];
+    let mut i = 0;
+    while i < NUMBER_COLUMNS {
+        keys[i] = key(i + 1, WireType::SixtyFourBit);
+        i += 1;
+    }
+    keys
+};
+
+/// Appends node record `row` as a `trackprep.Node` message.
+///
+/// The message is assembled in a fixed-size array with constant keys and
+/// appended in one copy: it is written once per node, a million times for
+/// 100 km at 0.1 m.
+pub fn encode_node(row: &NodeRow, out: &mut Vec<u8>) {
+    let mut message = [0u8; MAX_NODE_MESSAGE];
+    let mut at = 0;
+    for (&v, &(key, key_len)) in row.values.iter().zip(&NUMBER_KEYS) {
+        let v = as_written(v);
+        if v.is_nan() {
+            continue;
+        }
+        message[at..at + 2].copy_from_slice(&key);
+        at += key_len;
+        message[at..at + 8].copy_from_slice(&v.to_le_bytes());
+        at += 8;
+    }
+    let mut rest = &mut message[at..];
+    let room = rest.len();
+    let kind = row.kind.name();
+    encode_key(NUMBER_COLUMNS as u32 + 1, WireType::Varint, &mut rest);
+    encode_varint(row.segment as u64, &mut rest);
+    encode_key(
+        NUMBER_COLUMNS as u32 + 2,
+        WireType::LengthDelimited,
+        &mut rest,
+    );
+    encode_varint(kind.len() as u64, &mut rest);
+    rest[..kind.len()].copy_from_slice(kind.as_bytes());
+    at += room - rest.len() + kind.len();
+    out.extend_from_slice(&message[..at]);
 }
 
 /// Appends joint `j` as a `trackprep.Joint` message.

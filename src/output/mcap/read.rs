@@ -15,7 +15,7 @@ use std::io::Read;
 use std::path::Path;
 
 /// Largest record, and largest chunk compressed or not, accepted: a guard
-/// against corrupt lengths asking for huge buffers. trackprep writes 4 MiB chunks.
+/// against corrupt lengths asking for huge buffers. trackprep writes 32 MiB chunks.
 const RECORD_LIMIT: usize = 256 << 20;
 
 /// A channel of an MCAP file and how many messages it has.

@@ -21,8 +21,14 @@ use std::path::Path;
 const MAX_LINE_POINTS: usize = 20_000;
 /// Most poses in each frames message.
 const MAX_POSES: usize = 2_000;
-/// Uncompressed chunk size: large enough to compress well, small enough to seek fast.
-const CHUNK_SIZE: u64 = 4 << 20;
+/// Uncompressed chunk size: large enough to compress well and to keep zstd's
+/// workers busy (a chunk ends with a flush that waits for them), small
+/// enough to seek fast (about 11 MB compressed).
+const CHUNK_SIZE: u64 = 32 << 20;
+/// zstd worker threads. zstd's output is the same for any number of
+/// workers from one up, and this number is fixed, so the bytes are the same
+/// on every machine; compression overlaps the encoding of the messages.
+const ZSTD_WORKERS: u32 = 2;
 
 /// What the MCAP writer wrote.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -128,7 +134,7 @@ pub struct McapOptions {
 /// Node records are encoded in parallel chunk by chunk and written in
 /// order, with each joint record just before its node; memory stays bounded
 /// by a few chunks. The writer is finished explicitly so that its errors are
-/// reported, and zstd runs single-threaded so the bytes are the same on every machine.
+/// reported.
 pub fn write_mcap(
     mesh: &Mesh<'_>,
     joints: &[JointRow],
@@ -141,7 +147,7 @@ pub fn write_mcap(
     let err = |e| mcap_error(path, e);
     let mut w = mcap::WriteOptions::new()
         .compression(options.compression.to_mcap())
-        .compression_threads(0)
+        .compression_threads(ZSTD_WORKERS)
         .compression_level(1)
         .chunk_size(Some(CHUNK_SIZE))
         .library(format!("trackprep {}", env!("CARGO_PKG_VERSION")))
