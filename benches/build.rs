@@ -145,15 +145,22 @@ fn main() {
         }
         black_box(acc);
     });
+    // One node buffer per thread for all runs, as the one-thread loop has:
+    // map_init's per-job buffers would be page-faulted in afresh.
+    thread_local! {
+        static BUFFER: std::cell::RefCell<Vec<trackprep::mesh::Node>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
     let all_threads = best_of(runs, || {
         let acc: f64 = ranges
             .par_iter()
-            .map_init(Vec::new, |buf, r| {
-                buf.clear();
-                mesh.nodes_into(r.clone(), buf);
-                buf.iter()
-                    .map(|n| n.position[0] + n.state.kappa)
-                    .sum::<f64>()
+            .map(|r| {
+                BUFFER.with_borrow_mut(|buf| {
+                    buf.clear();
+                    mesh.nodes_into(r.clone(), buf);
+                    buf.iter()
+                        .map(|n| n.position[0] + n.state.kappa)
+                        .sum::<f64>()
+                })
             })
             .sum();
         black_box(acc);

@@ -220,6 +220,9 @@ struct Window<'a> {
     kind: &'a mut [SegmentKind],
 }
 
+/// One [`crate::number::RepeatCache`] per numeric column, for [`NodeRow::push_csv_repeating`].
+pub type RowCaches = [crate::number::RepeatCache; NUMBER_COLUMNS];
+
 /// A node as files hold it: the numeric columns in order (NaN where
 /// undefined), the segment index and the kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -291,6 +294,22 @@ impl NodeRow {
             crate::number::push_f64(out, v);
             out.push(b',');
         }
+        self.push_csv_tail(out);
+    }
+
+    /// [`NodeRow::push_csv`], reusing the text of each column's previous
+    /// value where this row repeats it (`caches`: one per numeric column,
+    /// kept from row to row). The bytes are the same.
+    pub fn push_csv_repeating(&self, out: &mut Vec<u8>, caches: &mut RowCaches) {
+        for (v, cache) in self.values.iter().zip(caches.iter_mut()) {
+            cache.push(out, *v);
+            out.push(b',');
+        }
+        self.push_csv_tail(out);
+    }
+
+    /// The segment and kind fields and the newline that end a CSV row.
+    fn push_csv_tail(&self, out: &mut Vec<u8>) {
         crate::number::push_usize(out, self.segment);
         out.push(b',');
         out.extend_from_slice(self.kind.name().as_bytes());

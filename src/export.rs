@@ -1,7 +1,7 @@
 //! `export`: an MCAP file written by trackprep back to nodes.csv and joints.csv,
 //! byte for byte what `build --format csv` writes for the same input.
 
-use crate::columns::{node_header, NodeRow};
+use crate::columns::{node_header, NodeRow, RowCaches};
 use crate::error::{Error, InputError};
 use crate::output::csv::write_joints;
 use crate::output::mcap::read::{check_contents, stream, LazyDecoder, RecordDecoder};
@@ -38,6 +38,7 @@ impl Batch {
             .enumerate()
             .map(|(k, spans)| {
                 let mut text = Vec::with_capacity(spans.len() * 480);
+                let mut caches = RowCaches::default();
                 let mut range: Option<(f64, f64)> = None;
                 for (i, &(a, b)) in spans.iter().enumerate() {
                     let number = self.first + (k * 1024 + i) as u64 + 1;
@@ -53,7 +54,7 @@ impl Batch {
                         out_of_order(number, s, prev)?;
                     }
                     range = Some((range.map_or(s, |r| r.0), s));
-                    record.push_csv(&mut text);
+                    record.push_csv_repeating(&mut text, &mut caches);
                 }
                 Ok((text, range))
             })

@@ -58,6 +58,39 @@ fn push_buffer(out: &mut Vec<u8>, buffer: &zmij::Buffer, len: usize) {
     }
 }
 
+/// The text of the last number [`RepeatCache::push`] wrote for a column,
+/// reused when the next number has the same bits: along a track many columns
+/// hold still from node to node (a curve's curvature and cant, a grade's θ,
+/// a tangent's heading), and formatting is most of a CSV build's time.
+/// The same bits give the same text, so the bytes do not change.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RepeatCache {
+    bits: Option<u64>,
+    len: usize,
+    text: [u8; ZMIJ_BUFFER],
+}
+
+impl RepeatCache {
+    /// Appends `x` as [`push_f64`] does.
+    #[inline]
+    pub fn push(&mut self, out: &mut Vec<u8>, x: f64) {
+        let bits = x.to_bits();
+        if self.bits == Some(bits) {
+            // A fixed-size copy and a cut, rather than a call to memmove.
+            let end = out.len() + self.len;
+            out.extend_from_slice(&self.text);
+            out.truncate(end);
+            return;
+        }
+        let start = out.len();
+        push_f64(out, x);
+        let len = out.len() - start;
+        self.text[..len].copy_from_slice(&out[start..]);
+        self.len = len;
+        self.bits = Some(bits);
+    }
+}
+
 /// Appends `x`, or nothing (an empty field) for `None`.
 pub fn push_opt(out: &mut Vec<u8>, x: Option<f64>) {
     if let Some(x) = x {
@@ -101,6 +134,28 @@ mod tests {
         fn reads_back_to_the_same_f64(x in proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL) {
             let text = format_f64(x);
             prop_assert_eq!(text.parse::<f64>().unwrap(), x);
+        }
+
+        /// A repeat cache writes what push_f64 writes, for runs of repeated values.
+        #[test]
+        fn the_repeat_cache_writes_the_same_text(
+            values in proptest::collection::vec(
+                prop_oneof![Just(0.0), Just(-0.0), Just(f64::NAN), Just(76.0), Just(-1e-7), proptest::num::f64::ANY],
+                1..40,
+            ),
+            repeats in proptest::collection::vec(1usize..4, 40),
+        ) {
+            let (mut cached, mut plain) = (Vec::new(), Vec::new());
+            let mut cache = RepeatCache::default();
+            for (&x, &n) in values.iter().zip(&repeats) {
+                for _ in 0..n {
+                    cache.push(&mut cached, x);
+                    cached.push(b',');
+                    push_f64(&mut plain, x);
+                    plain.push(b',');
+                }
+            }
+            prop_assert_eq!(cached, plain);
         }
 
         /// The fixed-size copy appends exactly zmij's text, after what is already there.

@@ -5,7 +5,7 @@
 //! The readers stream: a line at a time, each at most
 //! [`crate::input::file::MAX_LINE_BYTES`], so memory does not grow with the file.
 
-use crate::columns::{node_header, NodeRow};
+use crate::columns::{node_header, NodeRow, RowCaches};
 use crate::error::{excerpt, Error, InputError};
 use crate::geometry::{Changed, SegmentKind};
 use crate::input::csv::parse_number;
@@ -72,18 +72,18 @@ const ROW_RESERVE: usize = 27 * 25 + 8;
 /// pages are not faulted in afresh for every chunk.
 fn format_group(mesh: &Mesh<'_>, group: &[Range<usize>], texts: &mut Vec<Vec<u8>>) {
     texts.resize_with(group.len(), Vec::new);
-    group
-        .par_iter()
-        .zip(texts.par_iter_mut())
-        .for_each_init(Vec::new, |nodes, (range, text)| {
+    group.par_iter().zip(texts.par_iter_mut()).for_each_init(
+        || (Vec::new(), RowCaches::default()),
+        |(nodes, caches), (range, text)| {
             nodes.clear();
             text.clear();
             mesh.nodes_into(range.clone(), nodes);
             for node in nodes.iter() {
                 text.reserve(ROW_RESERVE);
-                NodeRow::from(node).push_csv(text);
+                NodeRow::from(node).push_csv_repeating(text, caches);
             }
-        });
+        },
+    );
 }
 
 /// [`write_nodes`], calling `progress` with the number of rows written so far after each chunk.
