@@ -63,31 +63,53 @@ fn push_buffer(out: &mut Vec<u8>, buffer: &zmij::Buffer, len: usize) {
 /// hold still from node to node (a curve's curvature and cant, a grade's θ,
 /// a tangent's heading), and formatting is most of a CSV build's time.
 /// The same bits give the same text, so the bytes do not change.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Default)]
 pub struct RepeatCache {
+    /// The bits of the number in `buffer`, if it holds one.
     bits: Option<u64>,
+    /// Its length without a trailing `.0`.
     len: usize,
-    text: [u8; ZMIJ_BUFFER],
+    buffer: zmij::Buffer,
+}
+
+impl std::fmt::Debug for RepeatCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RepeatCache")
+            .field("value", &self.bits.map(f64::from_bits))
+            .field("len", &self.len)
+            .finish()
+    }
 }
 
 impl RepeatCache {
     /// Appends `x` as [`push_f64`] does.
     #[inline]
     pub fn push(&mut self, out: &mut Vec<u8>, x: f64) {
-        let bits = x.to_bits();
-        if self.bits == Some(bits) {
-            // A fixed-size copy and a cut, rather than a call to memmove.
-            let end = out.len() + self.len;
-            out.extend_from_slice(&self.text);
-            out.truncate(end);
+        if x == 0.0 {
+            out.push(b'0');
             return;
         }
-        let start = out.len();
-        push_f64(out, x);
-        let len = out.len() - start;
-        self.text[..len].copy_from_slice(&out[start..]);
-        self.len = len;
-        self.bits = Some(bits);
+        if !x.is_finite() {
+            return;
+        }
+        let bits = x.to_bits();
+        if self.bits != Some(bits) {
+            let buffer_address = std::ptr::addr_of!(self.buffer) as usize;
+            let text = self.buffer.format_finite(x).as_bytes();
+            let len = match text {
+                [.., b'.', b'0'] => text.len() - 2,
+                _ => text.len(),
+            };
+            if text.as_ptr() as usize != buffer_address || text.len() > ZMIJ_BUFFER {
+                self.bits = None;
+                out.extend_from_slice(&text[..len]);
+                return;
+            }
+            self.bits = Some(bits);
+            self.len = len;
+        }
+        // Both a repeat and a new number are one fixed-size copy.
+        push_buffer(out, &self.buffer, self.len);
     }
 }
 
