@@ -274,6 +274,8 @@ fn for_each_field<'a>(
 pub struct FieldMap {
     /// Indexed by field number; `None` for fields trackprep does not know.
     slots: Vec<Option<usize>>,
+    /// The columns the slots index: name and type.
+    columns: Vec<(String, FieldType)>,
 }
 
 impl FieldMap {
@@ -283,7 +285,7 @@ impl FieldMap {
     fn of(
         schema: &[u8],
         message: &str,
-        expected: &[(String, FieldType)],
+        expected: Vec<(String, FieldType)>,
     ) -> Result<FieldMap, String> {
         let set = FileDescriptorSet::decode(schema)
             .map_err(|e| format!("the {message} schema is not a FileDescriptorSet: {e}"))?;
@@ -318,17 +320,20 @@ impl FieldMap {
             }
             slots[number] = Some(column);
         }
-        Ok(FieldMap { slots })
+        Ok(FieldMap {
+            slots,
+            columns: expected,
+        })
     }
 
     /// The map of node records from their channel's schema data.
     pub fn nodes(schema: &[u8]) -> Result<FieldMap, String> {
-        FieldMap::of(schema, NODE_MESSAGE, &node_fields())
+        FieldMap::of(schema, NODE_MESSAGE, node_fields())
     }
 
     /// The map of joint records from their channel's schema data.
     pub fn joints(schema: &[u8]) -> Result<FieldMap, String> {
-        FieldMap::of(schema, JOINT_MESSAGE, &joint_fields())
+        FieldMap::of(schema, JOINT_MESSAGE, joint_fields())
     }
 
     fn slot(&self, number: u32) -> Option<usize> {
@@ -391,7 +396,7 @@ pub fn decode_node(data: &[u8], map: &FieldMap) -> Result<NodeRow, String> {
 /// A joint from a `trackprep.Joint` message; absent numbers are undefined,
 /// and `joint`, `s` and both kinds must be there.
 pub fn decode_joint(data: &[u8], map: &FieldMap) -> Result<JointRow, String> {
-    let fields = joint_fields();
+    let fields = &map.columns;
     let mut numbers: Vec<Option<f64>> = vec![None; fields.len()];
     let (mut index, mut kinds, mut changed) = (None, [None, None], None);
     for_each_field(data, |number, value| {
@@ -425,15 +430,7 @@ pub fn decode_joint(data: &[u8], map: &FieldMap) -> Result<JointRow, String> {
             column += 1;
         }
     }
-    let closure = match (numbers[column + 2], numbers[column + 3]) {
-        (Some(p), Some(d)) => Some([p, d]),
-        (None, None) => None,
-        _ => {
-            return Err(
-                "`closure_position` and `closure_direction`: expected both or neither".into(),
-            )
-        }
-    };
+    let closure = super::records::closure_of(numbers[column + 2], numbers[column + 3])?;
     Ok(JointRow {
         index: index.ok_or_else(|| missing("joint"))?,
         s: numbers[1].ok_or_else(|| missing("s"))?,

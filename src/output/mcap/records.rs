@@ -26,6 +26,19 @@ pub fn joint_to_json(row: &JointRow) -> Value {
     Value::Object(m)
 }
 
+/// A joint's closure from its `closure_position` and `closure_direction`
+/// fields, which a record has both or neither of.
+pub fn closure_of(
+    position: Option<f64>,
+    direction: Option<f64>,
+) -> Result<Option<[f64; 2]>, String> {
+    match (position, direction) {
+        (Some(p), Some(d)) => Ok(Some([p, d])),
+        (None, None) => Ok(None),
+        _ => Err("`closure_position` and `closure_direction`: expected both or neither".into()),
+    }
+}
+
 /// A joint from its JSON object; `Err` names the missing or malformed field.
 /// Records without `station`, `changed` or the closure (older files) read as `None` there.
 pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
@@ -73,18 +86,10 @@ pub fn joint_from_json(value: &Value) -> Result<JointRow, String> {
         Some(v) => number(v, name),
         None => Ok(None),
     };
-    let closure = match (
+    let closure = closure_of(
         closure_field("closure_position")?,
         closure_field("closure_direction")?,
-    ) {
-        (Some(p), Some(d)) => Some([p, d]),
-        (None, None) => None,
-        _ => {
-            return Err(
-                "`closure_position` and `closure_direction`: expected both or neither".into(),
-            )
-        }
-    };
+    )?;
     Ok(JointRow {
         index,
         s: at,

@@ -101,6 +101,23 @@ struct FormattedChunk {
     ends: Vec<(usize, f64)>,
 }
 
+/// Writes one message; its publish time is its log time.
+fn write_message<W: std::io::Write + std::io::Seek>(
+    w: &mut mcap::Writer<W>,
+    channel_id: u16,
+    sequence: u32,
+    log_time: u64,
+    data: &[u8],
+) -> mcap::McapResult<()> {
+    let header = MessageHeader {
+        channel_id,
+        sequence,
+        log_time,
+        publish_time: log_time,
+    };
+    w.write_to_known_channel(&header, data)
+}
+
 /// Writes one JSON message.
 fn write_json<W: std::io::Write + std::io::Seek>(
     w: &mut mcap::Writer<W>,
@@ -110,13 +127,25 @@ fn write_json<W: std::io::Write + std::io::Seek>(
     value: &impl serde::Serialize,
 ) -> mcap::McapResult<()> {
     let data = serde_json::to_vec(value).expect("JSON values serialize");
-    let header = MessageHeader {
-        channel_id,
-        sequence,
-        log_time,
-        publish_time: log_time,
-    };
-    w.write_to_known_channel(&header, &data)
+    write_message(w, channel_id, sequence, log_time, &data)
+}
+
+/// Appends node record `row` in `encoding`.
+fn encode_node(encoding: Encoding, row: &NodeRow, out: &mut Vec<u8>) {
+    match encoding {
+        Encoding::Protobuf => proto::encode_node(row, out),
+        Encoding::Json => serde_json::to_writer(out, row).expect("a node serializes"),
+    }
+}
+
+/// Appends joint `j` in `encoding`.
+fn encode_joint(encoding: Encoding, j: &JointRow, out: &mut Vec<u8>) {
+    match encoding {
+        Encoding::Protobuf => proto::encode_joint(j, out),
+        Encoding::Json => {
+            serde_json::to_writer(out, &joint_to_json(j)).expect("JSON values serialize")
+        }
+    }
 }
 
 /// The options of an MCAP file.
@@ -266,13 +295,7 @@ pub fn write_mcap(
                 let mut text = Vec::with_capacity(nodes.len() * 260);
                 let mut ends = Vec::with_capacity(nodes.len());
                 for node in nodes.iter() {
-                    let row = NodeRow::from(node);
-                    match encoding {
-                        Encoding::Protobuf => proto::encode_node(&row, &mut text),
-                        Encoding::Json => {
-                            serde_json::to_writer(&mut text, &row).expect("a node serializes")
-                        }
-                    }
+                    encode_node(encoding, &NodeRow::from(node), &mut text);
                     ends.push((text.len(), node.state.s));
                 }
                 FormattedChunk { text, ends }
@@ -287,28 +310,13 @@ pub fn write_mcap(
                 while let Some(j) = pending.next_if(|j| j.s <= s) {
                     let t = log_time(j.s, origin);
                     joint_data.clear();
-                    match encoding {
-                        Encoding::Protobuf => proto::encode_joint(j, &mut joint_data),
-                        Encoding::Json => serde_json::to_writer(&mut joint_data, &joint_to_json(j))
-                            .expect("JSON values serialize"),
-                    }
-                    let header = MessageHeader {
-                        channel_id: joints_ch,
-                        sequence: stats.joints as u32,
-                        log_time: t,
-                        publish_time: t,
-                    };
-                    w.write_to_known_channel(&header, &joint_data)
+                    encode_joint(encoding, j, &mut joint_data);
+                    write_message(&mut w, joints_ch, stats.joints as u32, t, &joint_data)
                         .map_err(err)?;
                     stats.joints += 1;
                 }
-                let header = MessageHeader {
-                    channel_id: nodes_ch,
-                    sequence: stats.nodes as u32,
-                    log_time: log_time(s, origin),
-                    publish_time: log_time(s, origin),
-                };
-                w.write_to_known_channel(&header, &text[start..end])
+                let t = log_time(s, origin);
+                write_message(&mut w, nodes_ch, stats.nodes as u32, t, &text[start..end])
                     .map_err(err)?;
                 stats.nodes += 1;
                 start = end;
@@ -317,7 +325,7 @@ pub fn write_mcap(
         }
         Ok(())
     };
-    // Compression runs on one thread while the next batch is formatted on the others.
+    // The writer (with zstd's workers) runs while the next batch is formatted on the others.
     let mut groups = ranges.chunks(batch);
     let mut current = groups.next().map(format).unwrap_or_default();
     for group in groups {
