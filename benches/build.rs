@@ -7,7 +7,8 @@
 //! pandas and polars is given as `TRACKPREP_PEER_PYTHON`, the numpy + polars
 //! peer (`bench/numpy_baseline.py`) writing the same nodes as CSV and as Parquet.
 //!
-//! `cargo bench --bench build` (add `-- --km 10 --spacing 0.1 --runs 3` to change the size).
+//! `cargo bench --bench build` (add `-- --km 10 --spacing 0.1 --runs 3` to change the size,
+//! `--compute-only` to stop after the compute-only figures).
 //! Times are the best of the runs; peak RSS is that of the slowest-memory run.
 
 use rayon::prelude::*;
@@ -174,6 +175,9 @@ fn main() {
         rate(all_threads) / 1e6,
         one_thread.as_secs_f64() / all_threads.as_secs_f64()
     );
+    if std::env::args().any(|a| a == "--compute-only") {
+        return;
+    }
 
     // End to end through the binary, as a user runs it: read the table, write the files.
     let rate = |d: Duration| nodes as f64 / d.as_secs_f64() / 1e6;

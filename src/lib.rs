@@ -22,6 +22,7 @@ pub mod lv;
 pub mod mesh;
 pub mod number;
 pub mod output;
+pub mod pipeline;
 pub mod plot;
 pub mod report;
 pub mod shape_comparison;

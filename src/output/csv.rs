@@ -12,9 +12,7 @@ use crate::input::csv::parse_number;
 use crate::input::file::read_line_bounded;
 use crate::mesh::Mesh;
 use crate::report::{quantity_index, JointRow, QUANTITIES, SIDES};
-use rayon::prelude::*;
 use std::io::{self, BufRead, Write};
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// The key columns that start every joints report, before the quantities.
@@ -67,29 +65,15 @@ pub fn write_nodes(mesh: &Mesh<'_>, out: &mut (dyn Write + Send)) -> io::Result<
 /// most 24 bytes and their separators), so a row is never reallocated.
 const ROW_RESERVE: usize = 27 * 25 + 8;
 
-/// Formats the chunks `group` into `texts` (one text per chunk), in
-/// parallel. The texts' buffers are reused from group to group, so their
-/// pages are not faulted in afresh for every chunk.
-fn format_group(mesh: &Mesh<'_>, group: &[Range<usize>], texts: &mut Vec<Vec<u8>>) {
-    texts.resize_with(group.len(), Vec::new);
-    group.par_iter().zip(texts.par_iter_mut()).for_each_init(
-        || (Vec::new(), RowCaches::default()),
-        |(nodes, caches), (range, text)| {
-            nodes.clear();
-            text.clear();
-            mesh.nodes_into(range.clone(), nodes);
-            for node in nodes.iter() {
-                text.reserve(ROW_RESERVE);
-                NodeRow::from(node).push_csv_repeating(text, caches);
-            }
-        },
-    );
-}
+/// Node chunks in flight per worker thread: enough that a worker never waits
+/// for the writer, few enough that memory stays a few megabytes.
+const CHUNKS_PER_THREAD: usize = 3;
 
 /// [`write_nodes`], calling `progress` with the number of rows written so far after each chunk.
 ///
-/// The write of one group of chunks overlaps the formatting of the next,
-/// so the copy into the file costs no time of its own while a core is free.
+/// Chunks are formatted on every worker and written in order by whichever
+/// worker finds the next one ready ([`crate::pipeline::ordered`]), so the
+/// copy into the file costs no time of its own while a core is free.
 pub fn write_nodes_with_progress(
     mesh: &Mesh<'_>,
     out: &mut (dyn Write + Send),
@@ -101,38 +85,27 @@ pub fn write_nodes_with_progress(
     out.write_all(b"\n")?;
     stats.bytes += header.len() as u64 + 1;
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
-    let batch = (rayon::current_num_threads() * 2).max(2);
-    let mut groups = ranges.chunks(batch);
-    let (mut current, mut next) = (Vec::new(), Vec::new());
-    let mut current_group = groups.next();
-    if let Some(group) = current_group {
-        format_group(mesh, group, &mut current);
-    }
-    while let Some(group) = current_group {
-        let next_group = groups.next();
-        let write = |out: &mut (dyn Write + Send)| -> io::Result<()> {
-            for text in &current[..group.len()] {
-                out.write_all(text)?;
+    crate::pipeline::ordered(
+        ranges.len(),
+        CHUNKS_PER_THREAD * rayon::current_num_threads(),
+        || (Vec::new(), RowCaches::default()),
+        |i, (nodes, caches), text: &mut Vec<u8>| {
+            nodes.clear();
+            text.clear();
+            mesh.nodes_into(ranges[i].clone(), nodes);
+            for node in nodes.iter() {
+                text.reserve(ROW_RESERVE);
+                NodeRow::from(node).push_csv_repeating(text, caches);
             }
-            Ok(())
-        };
-        let ((), written) = rayon::join(
-            || {
-                if let Some(g) = next_group {
-                    format_group(mesh, g, &mut next);
-                }
-            },
-            || write(&mut *out),
-        );
-        written?;
-        for (text, range) in current.iter().zip(group) {
+        },
+        |i, text| {
+            out.write_all(text)?;
             stats.bytes += text.len() as u64;
-            stats.rows += range.len();
-        }
-        progress(stats.rows as u64);
-        std::mem::swap(&mut current, &mut next);
-        current_group = next_group;
-    }
+            stats.rows += ranges[i].len();
+            progress(stats.rows as u64);
+            Ok::<(), io::Error>(())
+        },
+    )?;
     Ok(stats)
 }
 

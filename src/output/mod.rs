@@ -6,4 +6,4 @@ pub mod parquet;
 pub mod set;
 
 pub use crate::number;
-pub use set::{Inputs, OutputLock, OutputSet, TempWriter};
+pub use set::{Inputs, OutputLock, OutputSet, TempWriter, Writeback};

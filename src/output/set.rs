@@ -12,12 +12,94 @@
 
 use crate::error::Error;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use tempfile::NamedTempFile;
 
 /// The buffered temporary file a writer fills; it can seek (MCAP needs to).
-pub type TempWriter = BufWriter<NamedTempFile>;
+pub type TempWriter = BufWriter<Writeback>;
+
+/// A temporary file that asks the kernel to start writing its pages to disk
+/// as soon as every [`Writeback::STEP`] bytes are written.
+///
+/// Every output is synced before it is renamed into place. Left to itself,
+/// the kernel holds a file's pages in memory until that sync, and the run
+/// then waits for the whole file to reach the disk (0.23 s for a 391 MB node
+/// file on this project's bench machine) with nothing left to overlap it.
+/// Started early, the disk writes while the run is still computing, and the
+/// final sync waits only for the last pages. It is a hint: the sync before
+/// the rename is what makes the file durable, as before.
+#[derive(Debug)]
+pub struct Writeback {
+    file: NamedTempFile,
+    /// The offset the next write goes to.
+    position: u64,
+    /// Where the range not yet handed to the kernel for writeback starts.
+    started: u64,
+}
+
+impl Writeback {
+    /// How many new bytes make a range worth starting writeback for.
+    pub const STEP: u64 = 8 << 20;
+
+    fn new(file: NamedTempFile) -> Writeback {
+        Writeback {
+            file,
+            position: 0,
+            started: 0,
+        }
+    }
+
+    /// Starts writeback of the bytes written since the last start, once there are [`Writeback::STEP`] of them.
+    fn start_writeback(&mut self) {
+        if self.position < self.started + Self::STEP {
+            return;
+        }
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            // SAFETY: a plain system call on a descriptor this value owns; it
+            // only schedules writeback, and an error (an old kernel, a file
+            // system without it) just leaves the pages to the final sync.
+            unsafe {
+                libc::sync_file_range(
+                    self.file.as_file().as_raw_fd(),
+                    self.started as libc::off64_t,
+                    (self.position - self.started) as libc::off64_t,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+            }
+        }
+        self.started = self.position;
+    }
+
+    fn into_inner(self) -> NamedTempFile {
+        self.file
+    }
+}
+
+impl Write for Writeback {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.position += n as u64;
+        self.start_writeback();
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Seek for Writeback {
+    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
+        // A writer that goes back to patch a header re-dirties pages that
+        // may already be on their way; the final sync writes them again.
+        // Writeback resumes once writing has gone a step past `started`.
+        self.position = self.file.seek(to)?;
+        Ok(self.position)
+    }
+}
 
 /// An advisory lock on an output folder, held until dropped.
 ///
@@ -265,11 +347,12 @@ impl<'a> OutputSet<'a> {
     ) -> Result<T, Error> {
         self.check(path)?;
         let temp = temp_beside(path)?;
-        let mut writer = BufWriter::with_capacity(1 << 20, temp);
+        let mut writer = BufWriter::with_capacity(1 << 20, Writeback::new(temp));
         let value = write(&mut writer)?;
         let temp = writer
             .into_inner()
-            .map_err(|e| Error::io(path, e.into_error()))?;
+            .map_err(|e| Error::io(path, e.into_error()))?
+            .into_inner();
         temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
         self.staged.push(Staged {
             temp,
@@ -374,6 +457,35 @@ mod tests {
         assert_eq!(set.commit().unwrap(), vec![a.clone(), b.clone()]);
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
         assert_eq!(names(dir.path()), ["a.csv", "b.csv"]);
+    }
+
+    /// Writes past several writeback steps, with a seek back to patch a
+    /// header as MCAP does, give exactly the bytes written.
+    #[test]
+    fn early_writeback_keeps_every_byte() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.bin");
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let none = Inputs::new();
+        let mut set = OutputSet::new(&lock, &none);
+        let step = Writeback::STEP as usize;
+        let data: Vec<u8> = (0..step * 5 / 2).map(|i| (i % 251) as u8).collect();
+        set.stage(&path, |w| {
+            for piece in data.chunks(100_003) {
+                w.write_all(piece).unwrap();
+            }
+            w.seek(SeekFrom::Start(10)).unwrap();
+            w.write_all(b"header").unwrap();
+            w.seek(SeekFrom::End(0)).unwrap();
+            w.write_all(&data[..step]).unwrap();
+            Ok(())
+        })
+        .unwrap();
+        let mut expected = data.clone();
+        expected[10..16].copy_from_slice(b"header");
+        expected.extend_from_slice(&data[..step]);
+        set.commit().unwrap();
+        assert!(std::fs::read(&path).unwrap() == expected);
     }
 
     #[test]

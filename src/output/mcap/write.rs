@@ -13,7 +13,6 @@ use crate::number::format_f64;
 use crate::output::TempWriter;
 use crate::report::JointRow;
 use mcap::records::{MessageHeader, Metadata};
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -96,6 +95,7 @@ fn thinned(len: usize, count: usize) -> Vec<usize> {
 }
 
 /// A chunk of encoded node messages, with each message's end offset and arc length.
+#[derive(Default)]
 struct FormattedChunk {
     text: Vec<u8>,
     ends: Vec<(usize, f64)>,
@@ -285,28 +285,26 @@ pub fn write_mcap(
     let mut stats = McapStats::default();
     let mut pending = joints.iter().peekable();
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
-    let batch = (rayon::current_num_threads() * 2).max(2);
-    let format = |group: &[std::ops::Range<usize>]| -> Vec<FormattedChunk> {
-        group
-            .par_iter()
-            .map_init(Vec::new, |nodes, range| {
-                nodes.clear();
-                mesh.nodes_into(range.clone(), nodes);
-                let mut text = Vec::with_capacity(nodes.len() * 260);
-                let mut ends = Vec::with_capacity(nodes.len());
-                for node in nodes.iter() {
-                    encode_node(encoding, &NodeRow::from(node), &mut text);
-                    ends.push((text.len(), node.state.s));
-                }
-                FormattedChunk { text, ends }
-            })
-            .collect()
-    };
     let mut joint_data = Vec::new();
-    let mut write_group = |texts: &[FormattedChunk]| -> Result<(), Error> {
-        for FormattedChunk { text, ends } in texts {
+    // Chunks are encoded on every worker and written, in order, by
+    // whichever finds the next one ready; zstd compresses on its own workers.
+    crate::pipeline::ordered(
+        ranges.len(),
+        3 * rayon::current_num_threads(),
+        Vec::new,
+        |i, nodes, chunk: &mut FormattedChunk| {
+            nodes.clear();
+            chunk.text.clear();
+            chunk.ends.clear();
+            mesh.nodes_into(ranges[i].clone(), nodes);
+            for node in nodes.iter() {
+                encode_node(encoding, &NodeRow::from(node), &mut chunk.text);
+                chunk.ends.push((chunk.text.len(), node.state.s));
+            }
+        },
+        |_, FormattedChunk { text, ends }| {
             let mut start = 0;
-            for &(end, s) in ends {
+            for &(end, s) in ends.iter() {
                 while let Some(j) = pending.next_if(|j| j.s <= s) {
                     let t = log_time(j.s, origin);
                     joint_data.clear();
@@ -322,18 +320,9 @@ pub fn write_mcap(
                 start = end;
             }
             progress(stats.nodes);
-        }
-        Ok(())
-    };
-    // The writer (with zstd's workers) runs while the next batch is formatted on the others.
-    let mut groups = ranges.chunks(batch);
-    let mut current = groups.next().map(format).unwrap_or_default();
-    for group in groups {
-        let (next, written) = rayon::join(|| format(group), || write_group(&current));
-        written?;
-        current = next;
-    }
-    write_group(&current)?;
+            Ok::<(), Error>(())
+        },
+    )?;
     w.finish().map_err(err)?;
     Ok(stats)
 }
