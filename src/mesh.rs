@@ -176,21 +176,24 @@ impl<'a> Mesh<'a> {
         let mut at_segment = usize::MAX;
         let mut closed_heading = false;
         let mut closed_position = false;
+        // The node spacing of the segment, divided once per segment, not per node.
+        let mut step = f64::NAN;
         let mut memo = NodeMemo::default();
         for _ in range {
             let seg = &segments[k];
             let n = self.intervals[k];
             let is_end = j == n;
-            let t = if is_end {
-                seg.length()
-            } else {
-                j as f64 * (seg.length() / n as f64)
-            };
             let fresh = at_segment != k;
             if fresh {
                 closed_heading = seg.heading_is_closed_form();
                 closed_position = seg.position_is_closed_form();
+                step = seg.length() / n as f64;
             }
+            let t = if is_end {
+                seg.length()
+            } else {
+                j as f64 * step
+            };
             let psi_here = if j == 0 {
                 seg.psi_start
             } else if is_end || closed_heading || fresh {
