@@ -12,14 +12,21 @@ use crate::error::{Error, InputError};
 use crate::mesh::Mesh;
 use crate::output::csv::{joint_columns, JointValues, WriteStats};
 use crate::report::JointRow;
+use bytes::Bytes;
 use parquet::basic::{Compression, Encoding, LogicalType, Repetition, Type as Physical, ZstdLevel};
+use parquet::column::writer::{
+    get_column_writer, get_typed_column_writer_mut, ColumnCloseResult, ColumnWriter,
+    ColumnWriterImpl,
+};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::errors::ParquetError;
 use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterPropertiesPtr;
 use parquet::file::properties::{WriterProperties, WriterVersion};
 use parquet::file::reader::{FileReader, SerializedFileReader};
-use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
-use parquet::schema::types::{ColumnPath, Type};
+use parquet::file::writer::{SerializedFileWriter, SerializedPageWriter, TrackedWrite};
+use parquet::schema::types::{ColumnDescPtr, ColumnPath, Type};
+use rayon::prelude::*;
 use std::fs::File;
 use std::io::{self, Write};
 use std::path::Path;
@@ -92,6 +99,25 @@ fn file_writer<'w>(
     SerializedFileWriter::new(out, schema(name, fields), Arc::new(b.build())).map_err(io_error)
 }
 
+/// One column chunk encoded and compressed into memory by `write`: its
+/// bytes and what closing its writer returned, for
+/// [`parquet::file::writer::SerializedRowGroupWriter::append_column`].
+fn encode_column(
+    descr: ColumnDescPtr,
+    props: &WriterPropertiesPtr,
+    write: impl FnOnce(&mut ColumnWriter<'_>) -> Result<(), ParquetError>,
+) -> Result<(Bytes, ColumnCloseResult), ParquetError> {
+    let mut sink = TrackedWrite::new(Vec::new());
+    let mut col = get_column_writer(
+        descr,
+        props.clone(),
+        Box::new(SerializedPageWriter::new(&mut sink)),
+    );
+    write(&mut col)?;
+    let close = col.close()?;
+    Ok((Bytes::from(sink.into_inner()?), close))
+}
+
 /// Whether a schema column may hold nulls.
 fn is_optional(field: &Type) -> bool {
     field.get_basic_info().repetition() == Repetition::OPTIONAL
@@ -125,13 +151,12 @@ fn node_metadata() -> Vec<KeyValue> {
 
 /// Writes doubles, as nulls where NaN when `optional`.
 fn write_doubles(
-    col: &mut SerializedColumnWriter<'_>,
+    w: &mut ColumnWriterImpl<'_, DoubleType>,
     values: &[f64],
     optional: bool,
     defined: &mut Vec<f64>,
     levels: &mut Vec<i16>,
 ) -> Result<(), ParquetError> {
-    let w = col.typed::<DoubleType>();
     if !optional {
         w.write_batch(values, None, None)?;
         return Ok(());
@@ -149,7 +174,8 @@ fn write_doubles(
 }
 
 /// Writes the node file of `mesh` to `out`, a row group at a time (its
-/// chunks computed in parallel); `progress` gets the rows written so far.
+/// chunks computed in parallel, then its columns encoded and compressed in
+/// parallel); `progress` gets the rows written so far.
 pub fn write_nodes(
     mesh: &Mesh<'_>,
     out: &mut (dyn Write + Send),
@@ -171,44 +197,46 @@ pub fn write_nodes(
         .iter()
         .map(|k| ByteArray::from(*k))
         .collect();
-    let (mut defined, mut levels) = (Vec::new(), Vec::new());
     let mut rows = 0;
     for group in ranges.chunks(per_group.max(1)) {
         let columns = NodeColumns::of_chunks(mesh, group);
+        // The columns are encoded and compressed side by side, each into
+        // memory, then appended to the row group in schema order.
+        let (schema, props) = (writer.schema_descr(), writer.properties());
+        let encoded: Vec<_> = (0..NODE_COLUMNS.len())
+            .into_par_iter()
+            .map(|i| {
+                encode_column(schema.column(i), props, |col| match NODE_COLUMNS[i].kind {
+                    kind @ (ColumnType::Number | ColumnType::Optional) => write_doubles(
+                        get_typed_column_writer_mut(col),
+                        &columns.values[i],
+                        kind == ColumnType::Optional,
+                        &mut Vec::new(),
+                        &mut Vec::new(),
+                    ),
+                    ColumnType::Segment => {
+                        let v: Vec<i64> = columns.segment.iter().map(|&s| s as i64).collect();
+                        get_typed_column_writer_mut::<Int64Type>(col)
+                            .write_batch(&v, None, None)
+                            .map(|_| ())
+                    }
+                    ColumnType::Kind => {
+                        let v: Vec<ByteArray> = columns
+                            .kind
+                            .iter()
+                            .map(|k| kinds[*k as usize].clone())
+                            .collect();
+                        get_typed_column_writer_mut::<ByteArrayType>(col)
+                            .write_batch(&v, None, None)
+                            .map(|_| ())
+                    }
+                })
+            })
+            .collect();
         let mut rg = writer.next_row_group().map_err(io_error)?;
-        let mut numbers = columns.values.iter();
-        for c in &NODE_COLUMNS {
-            let mut col = rg
-                .next_column()
-                .map_err(io_error)?
-                .expect("a column per field");
-            match c.kind {
-                ColumnType::Number | ColumnType::Optional => write_doubles(
-                    &mut col,
-                    numbers.next().expect("a vector per numeric column"),
-                    c.kind == ColumnType::Optional,
-                    &mut defined,
-                    &mut levels,
-                ),
-                ColumnType::Segment => {
-                    let v: Vec<i64> = columns.segment.iter().map(|&s| s as i64).collect();
-                    col.typed::<Int64Type>()
-                        .write_batch(&v, None, None)
-                        .map(|_| ())
-                }
-                ColumnType::Kind => {
-                    let v: Vec<ByteArray> = columns
-                        .kind
-                        .iter()
-                        .map(|k| kinds[*k as usize].clone())
-                        .collect();
-                    col.typed::<ByteArrayType>()
-                        .write_batch(&v, None, None)
-                        .map(|_| ())
-                }
-            }
-            .map_err(io_error)?;
-            col.close().map_err(io_error)?;
+        for column in encoded {
+            let (bytes, close) = column.map_err(io_error)?;
+            rg.append_column(&bytes, close).map_err(io_error)?;
         }
         rg.close().map_err(io_error)?;
         rows += columns.len();
@@ -276,7 +304,7 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
                     .map(|_| ())
             }
             JointValues::Number(v) => {
-                write_doubles(&mut col, v, optional, &mut defined, &mut levels)
+                write_doubles(col.typed(), v, optional, &mut defined, &mut levels)
             }
             JointValues::Text(v) => {
                 let present: Vec<ByteArray> = v
