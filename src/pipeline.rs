@@ -32,8 +32,25 @@ struct Queue<T, E> {
     ready: BTreeMap<usize, T>,
     /// Buffers of consumed items, for reuse.
     spare: Vec<T>,
-    /// The consumer's error, or a producer's panic: no more items are claimed.
-    failed: Option<Option<E>>,
+    /// Why the pipeline stopped early, if it did: no more items are claimed.
+    stopped: Option<Stop<E>>,
+}
+
+/// Why a pipeline stopped before its last item.
+enum Stop<E> {
+    /// The consumer's first error, returned to the caller.
+    Failed(E),
+    /// A producer or the consumer panicked; rayon carries the panic to the caller.
+    Panicked,
+}
+
+/// Items in flight per worker thread by default: enough that a worker does
+/// not wait for the consumer, few enough that memory stays a few chunks.
+pub const ITEMS_PER_THREAD: usize = 3;
+
+/// The default window of [`ordered`]: [`ITEMS_PER_THREAD`] per thread of the current pool.
+pub fn default_window() -> usize {
+    ITEMS_PER_THREAD * rayon::current_num_threads()
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -64,7 +81,7 @@ where
         next_consume: 0,
         ready: BTreeMap::new(),
         spare: Vec::new(),
-        failed: None,
+        stopped: None,
     });
     let advanced = Condvar::new();
     let consumer = Mutex::new(consume);
@@ -80,25 +97,23 @@ where
                 let mut q = lock(&queue);
                 let i = q.next_consume;
                 match q.ready.remove(&i) {
-                    Some(item) if q.failed.is_none() => (i, item),
+                    Some(item) if q.stopped.is_none() => (i, item),
                     _ => break,
                 }
             };
-            let guard = PanicStops(&queue, &advanced);
-            let result = consume(i, &mut item);
-            std::mem::forget(guard);
+            let result = stop_on_panic(&queue, &advanced, || consume(i, &mut item));
             let mut q = lock(&queue);
             q.next_consume += 1;
             q.spare.push(item);
             if let Err(e) = result {
-                q.failed.get_or_insert(Some(e));
+                q.stopped.get_or_insert(Stop::Failed(e));
             }
             advanced.notify_all();
         }
         drop(consume);
         // An item may have been left ready while the consumer was held.
         let q = lock(&queue);
-        if q.failed.is_some() || !q.ready.contains_key(&q.next_consume) {
+        if q.stopped.is_some() || !q.ready.contains_key(&q.next_consume) {
             return;
         }
     };
@@ -109,7 +124,7 @@ where
             let (i, mut item) = {
                 let mut q = lock(&queue);
                 loop {
-                    if q.failed.is_some() || q.next_claim >= count {
+                    if q.stopped.is_some() || q.next_claim >= count {
                         return;
                     }
                     if q.next_claim < q.next_consume + window {
@@ -121,9 +136,7 @@ where
                 q.next_claim += 1;
                 (i, q.spare.pop().unwrap_or_default())
             };
-            let guard = PanicStops(&queue, &advanced);
-            produce(i, &mut state, &mut item);
-            std::mem::forget(guard);
+            stop_on_panic(&queue, &advanced, || produce(i, &mut state, &mut item));
             lock(&queue).ready.insert(i, item);
             drain();
         }
@@ -138,20 +151,32 @@ where
     match queue
         .into_inner()
         .unwrap_or_else(PoisonError::into_inner)
-        .failed
+        .stopped
     {
-        Some(Some(e)) => Err(e),
+        Some(Stop::Failed(e)) => Err(e),
         _ => Ok(()),
     }
 }
 
-/// Stops the pipeline if a producer or the consumer panics, so no worker
-/// waits for an item that will not come.
+/// Runs `f`; if it panics, stops the pipeline first, so no worker waits
+/// for an item that will not come.
+fn stop_on_panic<T, E, R>(
+    queue: &Mutex<Queue<T, E>>,
+    advanced: &Condvar,
+    f: impl FnOnce() -> R,
+) -> R {
+    let guard = PanicStops(queue, advanced);
+    let result = f();
+    std::mem::forget(guard);
+    result
+}
+
+/// Stops the pipeline when dropped, which [`stop_on_panic`] lets happen only in a panic.
 struct PanicStops<'a, T, E>(&'a Mutex<Queue<T, E>>, &'a Condvar);
 
 impl<T, E> Drop for PanicStops<'_, T, E> {
     fn drop(&mut self) {
-        lock(self.0).failed.get_or_insert(None);
+        lock(self.0).stopped.get_or_insert(Stop::Panicked);
         self.1.notify_all();
     }
 }

@@ -65,10 +65,6 @@ pub fn write_nodes(mesh: &Mesh<'_>, out: &mut (dyn Write + Send)) -> io::Result<
 /// most 24 bytes and their separators), so a row is never reallocated.
 const ROW_RESERVE: usize = 27 * 25 + 8;
 
-/// Node chunks in flight per worker thread: enough that a worker never waits
-/// for the writer, few enough that memory stays a few megabytes.
-const CHUNKS_PER_THREAD: usize = 3;
-
 /// [`write_nodes`], calling `progress` with the number of rows written so far after each chunk.
 ///
 /// Chunks are formatted on every worker and written in order by whichever
@@ -87,7 +83,7 @@ pub fn write_nodes_with_progress(
     let ranges: Vec<_> = mesh.chunk_ranges().collect();
     crate::pipeline::ordered(
         ranges.len(),
-        CHUNKS_PER_THREAD * rayon::current_num_threads(),
+        crate::pipeline::default_window(),
         || (Vec::new(), RowCaches::default()),
         |i, (nodes, caches), text: &mut Vec<u8>| {
             nodes.clear();

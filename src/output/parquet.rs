@@ -154,22 +154,19 @@ fn write_doubles(
     w: &mut ColumnWriterImpl<'_, DoubleType>,
     values: &[f64],
     optional: bool,
-    defined: &mut Vec<f64>,
-    levels: &mut Vec<i16>,
 ) -> Result<(), ParquetError> {
     if !optional {
         w.write_batch(values, None, None)?;
         return Ok(());
     }
-    defined.clear();
-    levels.clear();
+    let (mut defined, mut levels) = (Vec::new(), Vec::with_capacity(values.len()));
     for &v in values {
         levels.push(i16::from(!v.is_nan()));
         if !v.is_nan() {
             defined.push(v);
         }
     }
-    w.write_batch(defined, Some(levels), None)?;
+    w.write_batch(&defined, Some(&levels), None)?;
     Ok(())
 }
 
@@ -211,8 +208,6 @@ pub fn write_nodes(
                         get_typed_column_writer_mut(col),
                         &columns.values[i],
                         kind == ColumnType::Optional,
-                        &mut Vec::new(),
-                        &mut Vec::new(),
                     ),
                     ColumnType::Segment => {
                         let v: Vec<i64> = columns.segment.iter().map(|&s| s as i64).collect();
@@ -289,7 +284,6 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
     }
     let mut writer = file_writer(out, "joints", fields.clone(), metadata)?;
     let mut rg = writer.next_row_group().map_err(io_error)?;
-    let (mut defined, mut levels) = (Vec::new(), Vec::new());
     for ((_, values), field) in columns.iter().zip(&fields) {
         let optional = is_optional(field);
         let mut col = rg
@@ -303,9 +297,7 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
                     .write_batch(&v, None, None)
                     .map(|_| ())
             }
-            JointValues::Number(v) => {
-                write_doubles(col.typed(), v, optional, &mut defined, &mut levels)
-            }
+            JointValues::Number(v) => write_doubles(col.typed(), v, optional),
             JointValues::Text(v) => {
                 let present: Vec<ByteArray> = v
                     .iter()

@@ -290,7 +290,7 @@ pub fn write_mcap(
     // whichever finds the next one ready; zstd compresses on its own workers.
     crate::pipeline::ordered(
         ranges.len(),
-        3 * rayon::current_num_threads(),
+        crate::pipeline::default_window(),
         Vec::new,
         |i, nodes, chunk: &mut FormattedChunk| {
             nodes.clear();
