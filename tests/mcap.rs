@@ -370,3 +370,47 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_track_of_many_chunks_exports_back_exactly_and_the_thread_count_changes_no_byte() {
+    // 0.002 m spacing: about 39,500 nodes, several MCAP chunks and many mesh chunks.
+    let build_into = |dir: &Path, threads: &str, format: &str| {
+        trackprep()
+            .env("RAYON_NUM_THREADS", threads)
+            .arg("build")
+            .arg(data("table1.toml"))
+            .args(["--format", format, "--spacing", "0.002", "-q", "--out"])
+            .arg(dir)
+            .assert()
+            .success();
+    };
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    build_into(a.path(), "2", "csv,mcap");
+    build_into(b.path(), "1", "mcap");
+    let mcap = std::fs::read(a.path().join("table1.mcap")).unwrap();
+    let summary = mcap::Summary::read(&mcap).unwrap().unwrap();
+    assert!(
+        summary.chunk_indexes.len() >= 3,
+        "{} chunks",
+        summary.chunk_indexes.len()
+    );
+    assert!(
+        mcap == std::fs::read(b.path().join("table1.mcap")).unwrap(),
+        "one thread and two wrote different MCAP files"
+    );
+    let back = a.path().join("back");
+    trackprep()
+        .arg("export")
+        .arg(a.path().join("table1.mcap"))
+        .args(["--to", "csv", "--out"])
+        .arg(&back)
+        .assert()
+        .success();
+    for file in ["table1.nodes.csv", "table1.joints.csv"] {
+        let built = std::fs::read(a.path().join(file)).unwrap();
+        assert!(
+            built == std::fs::read(back.join(file)).unwrap(),
+            "{file} differs after export"
+        );
+    }
+}

@@ -11,6 +11,7 @@
 //! - `/track/frames` and `/track/frenet_frames` (`foxglove.PosesInFrame`): the
 //!   nodal track frames A(ψ, θ, φ_linear) and the Frenet frames A(ψ, θ, φ_frenet).
 
+pub mod file;
 pub mod proto;
 pub mod read;
 pub mod records;

@@ -1,5 +1,6 @@
 //! Writing a track as MCAP: streamed, chunked, compressed, deterministic.
 
+use super::file::{ChunkBuilder, ChunkCompressor, McapFile, SealedChunk};
 use super::records::{joint_schema, joint_to_json, node_schema};
 use super::{
     foxglove, log_time, log_time_origin, proto, Compression, Encoding, FRAMES_TOPIC,
@@ -8,26 +9,36 @@ use super::{
 use crate::columns::{NodeRow, NODE_COLUMNS};
 use crate::error::Error;
 use crate::input::TrackInput;
+use crate::mesh::CHUNK_NODES;
 use crate::mesh::{Mesh, Node};
 use crate::number::format_f64;
 use crate::output::TempWriter;
 use crate::report::JointRow;
-use mcap::records::{MessageHeader, Metadata};
 use std::collections::BTreeMap;
+use std::ops::Range;
 use std::path::Path;
 
 /// Most points of the centerline line strip (the line is the nodes, thinned evenly).
 const MAX_LINE_POINTS: usize = 20_000;
 /// Most poses in each frames message.
 const MAX_POSES: usize = 2_000;
-/// Uncompressed chunk size: large enough to compress well and to keep zstd's
-/// workers busy (a chunk ends with a flush that waits for them), small
-/// enough to seek fast (about 11 MB compressed).
-const CHUNK_SIZE: u64 = 32 << 20;
-/// zstd worker threads. zstd's output is the same for any number of
-/// workers from one up, and this number is fixed, so the bytes are the same
-/// on every machine; compression overlaps the encoding of the messages.
-const ZSTD_WORKERS: u32 = 2;
+/// Nodes per chunk: about 4.7 MB of protobuf records (1.6 MB compressed),
+/// which compresses as well as one long stream, keeps a few chunks per
+/// worker in memory, and seeks fast. Chunks are cut at fixed node indices, so
+/// a file's bytes do not depend on the number of threads.
+const NODES_PER_CHUNK: usize = 4 * CHUNK_NODES;
+
+/// The zstd level of an encoding's chunks. Protobuf records are mostly
+/// float bits, on which level -1 compresses about 20 % faster than level 1
+/// for a file 3 % larger, and that keeps an MCAP build near the CSV's time;
+/// JSON text compresses far better at level 1 (115 MB against 173 MB for a
+/// million nodes), and JSON is the slow, readable choice anyway.
+fn zstd_level(encoding: Encoding) -> i32 {
+    match encoding {
+        Encoding::Protobuf => -1,
+        Encoding::Json => 1,
+    }
+}
 
 /// What the MCAP writer wrote.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -36,10 +47,6 @@ pub struct McapStats {
     pub nodes: u64,
     /// Joint messages.
     pub joints: u64,
-}
-
-fn mcap_error(path: &Path, e: mcap::McapError) -> Error {
-    Error::io(path, std::io::Error::other(format!("writing MCAP: {e}")))
 }
 
 /// The run's description, stored as the `trackprep` metadata record.
@@ -94,40 +101,9 @@ fn thinned(len: usize, count: usize) -> Vec<usize> {
         .collect()
 }
 
-/// A chunk of encoded node messages, with each message's end offset and arc length.
-#[derive(Default)]
-struct FormattedChunk {
-    text: Vec<u8>,
-    ends: Vec<(usize, f64)>,
-}
-
-/// Writes one message; its publish time is its log time.
-fn write_message<W: std::io::Write + std::io::Seek>(
-    w: &mut mcap::Writer<W>,
-    channel_id: u16,
-    sequence: u32,
-    log_time: u64,
-    data: &[u8],
-) -> mcap::McapResult<()> {
-    let header = MessageHeader {
-        channel_id,
-        sequence,
-        log_time,
-        publish_time: log_time,
-    };
-    w.write_to_known_channel(&header, data)
-}
-
-/// Writes one JSON message.
-fn write_json<W: std::io::Write + std::io::Seek>(
-    w: &mut mcap::Writer<W>,
-    channel_id: u16,
-    sequence: u32,
-    log_time: u64,
-    value: &impl serde::Serialize,
-) -> mcap::McapResult<()> {
-    let data = serde_json::to_vec(value).expect("JSON values serialize");
-    write_message(w, channel_id, sequence, log_time, &data)
+/// Appends `value` as JSON.
+fn json_into(value: &impl serde::Serialize) -> impl FnOnce(&mut Vec<u8>) + '_ {
+    move |out| serde_json::to_writer(out, value).expect("JSON values serialize")
 }
 
 /// Appends node record `row` in `encoding`.
@@ -173,15 +149,9 @@ pub fn write_mcap(
     out: &mut TempWriter,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<McapStats, Error> {
-    let err = |e| mcap_error(path, e);
-    let mut w = mcap::WriteOptions::new()
-        .compression(options.compression.to_mcap())
-        .compression_threads(ZSTD_WORKERS)
-        .compression_level(1)
-        .chunk_size(Some(CHUNK_SIZE))
-        .library(format!("trackprep {}", env!("CARGO_PKG_VERSION")))
-        .create(out)
-        .map_err(err)?;
+    let err = |e| Error::io(path, e);
+    let library = format!("trackprep {}", env!("CARGO_PKG_VERSION"));
+    let mut w = McapFile::new(out, &library).map_err(err)?;
     let encoding = options.encoding;
     let (node_schema_data, joint_schema_data) = match encoding {
         Encoding::Protobuf => (proto::node_schema(), proto::joint_schema()),
@@ -190,29 +160,22 @@ pub fn write_mcap(
             joint_schema().to_string().into_bytes(),
         ),
     };
+    let schema_encoding = encoding.schema_encoding();
     let node_schema = w
-        .add_schema(
-            proto::NODE_MESSAGE,
-            encoding.schema_encoding(),
-            &node_schema_data,
-        )
+        .schema(proto::NODE_MESSAGE, schema_encoding, &node_schema_data)
         .map_err(err)?;
     let joint_schema = w
-        .add_schema(
-            proto::JOINT_MESSAGE,
-            encoding.schema_encoding(),
-            &joint_schema_data,
-        )
+        .schema(proto::JOINT_MESSAGE, schema_encoding, &joint_schema_data)
         .map_err(err)?;
     let scene_schema = w
-        .add_schema(
+        .schema(
             "foxglove.SceneUpdate",
             "jsonschema",
             foxglove::SCENE_UPDATE.as_bytes(),
         )
         .map_err(err)?;
     let poses_schema = w
-        .add_schema(
+        .schema(
             "foxglove.PosesInFrame",
             "jsonschema",
             foxglove::POSES_IN_FRAME.as_bytes(),
@@ -222,40 +185,28 @@ pub fn write_mcap(
         .iter()
         .map(|c| (format!("unit.{}", c.name), c.unit.to_string()))
         .collect();
+    let message_encoding = encoding.message_encoding();
+    let none = BTreeMap::new();
     let nodes_ch = w
-        .add_channel(
-            node_schema,
-            NODES_TOPIC,
-            encoding.message_encoding(),
-            &units,
-        )
+        .channel(node_schema, NODES_TOPIC, message_encoding, &units)
         .map_err(err)?;
     let joints_ch = w
-        .add_channel(
-            joint_schema,
-            JOINTS_TOPIC,
-            encoding.message_encoding(),
-            &BTreeMap::new(),
-        )
+        .channel(joint_schema, JOINTS_TOPIC, message_encoding, &none)
         .map_err(err)?;
     let scene_ch = w
-        .add_channel(scene_schema, SCENE_TOPIC, "json", &BTreeMap::new())
+        .channel(scene_schema, SCENE_TOPIC, "json", &none)
         .map_err(err)?;
     let frames_ch = w
-        .add_channel(poses_schema, FRAMES_TOPIC, "json", &BTreeMap::new())
+        .channel(poses_schema, FRAMES_TOPIC, "json", &none)
         .map_err(err)?;
     let frenet_ch = w
-        .add_channel(poses_schema, FRENET_FRAMES_TOPIC, "json", &BTreeMap::new())
+        .channel(poses_schema, FRENET_FRAMES_TOPIC, "json", &none)
         .map_err(err)?;
     let mut metadata = run_metadata(input);
     // The counts let a reader tell a whole file from one that lost records.
     metadata.insert("nodes".into(), mesh.len().to_string());
     metadata.insert("joints".into(), joints.len().to_string());
-    w.write_metadata(&Metadata {
-        name: METADATA_NAME.into(),
-        metadata,
-    })
-    .map_err(err)?;
+    w.metadata(METADATA_NAME, metadata).map_err(err)?;
 
     let origin = log_time_origin(mesh.track().segments().first().map_or(0.0, |s| s.s_start));
     let sample = |indices: Vec<usize>| -> Vec<Node> {
@@ -265,66 +216,106 @@ pub fn write_mcap(
         }
         v
     };
+    // The scene and the frames make the first chunk.
     let t0 = 0;
+    let mut builder = ChunkBuilder::default();
     let line = sample(thinned(mesh.len(), MAX_LINE_POINTS));
     let scene = super::scene::scene(mesh.track(), joints, &line, t0);
-    write_json(&mut w, scene_ch, 0, t0, &scene).map_err(err)?;
+    builder.message(scene_ch, 0, t0, json_into(&scene));
     drop(scene);
     let poses = sample(thinned(mesh.len(), MAX_POSES));
     for (channel, frenet) in [(frames_ch, false), (frenet_ch, true)] {
-        write_json(
-            &mut w,
-            channel,
-            0,
-            t0,
-            &super::scene::frames(&poses, frenet, t0),
-        )
-        .map_err(err)?;
+        let frames = super::scene::frames(&poses, frenet, t0);
+        builder.message(channel, 0, t0, json_into(&frames));
     }
+    let mut sealed = SealedChunk::default();
+    builder.seal(
+        &mut ChunkCompressor::new(options.compression, zstd_level(encoding)),
+        &mut sealed,
+    );
+    w.chunk(&mut sealed).map_err(err)?;
 
+    let n = mesh.len();
+    let ranges: Vec<Range<usize>> = (0..n.div_ceil(NODES_PER_CHUNK))
+        .map(|c| c * NODES_PER_CHUNK..((c + 1) * NODES_PER_CHUNK).min(n))
+        .collect();
+    // Each joint goes just before the first node at or past it: a chunk
+    // takes the joints up to its last node, the last chunk all that are left.
+    let mut last = Vec::new();
+    let joint_ends: Vec<usize> = ranges
+        .iter()
+        .enumerate()
+        .map(|(c, r)| {
+            if c + 1 == ranges.len() {
+                return joints.len();
+            }
+            last.clear();
+            mesh.nodes_into(r.end - 1..r.end, &mut last);
+            joints.partition_point(|j| j.s <= last[0].state.s)
+        })
+        .collect();
     let mut stats = McapStats::default();
-    let mut pending = joints.iter().peekable();
-    let ranges: Vec<_> = mesh.chunk_ranges().collect();
-    let mut joint_data = Vec::new();
-    // Chunks are encoded on every worker and written, in order, by
-    // whichever finds the next one ready; zstd compresses on its own workers.
+    // Chunks are encoded and compressed on every worker and appended, in
+    // order, by whichever finds the next one ready.
     crate::pipeline::ordered(
         ranges.len(),
         crate::pipeline::default_window(),
-        Vec::new,
-        |i, nodes, chunk: &mut FormattedChunk| {
-            nodes.clear();
-            chunk.text.clear();
-            chunk.ends.clear();
-            mesh.nodes_into(ranges[i].clone(), nodes);
-            for node in nodes.iter() {
-                encode_node(encoding, &NodeRow::from(node), &mut chunk.text);
-                chunk.ends.push((chunk.text.len(), node.state.s));
-            }
+        || ChunkWorker {
+            nodes: Vec::new(),
+            builder: ChunkBuilder::default(),
+            compressor: ChunkCompressor::new(options.compression, zstd_level(encoding)),
         },
-        |_, FormattedChunk { text, ends }| {
-            let mut start = 0;
-            for &(end, s) in ends.iter() {
-                while let Some(j) = pending.next_if(|j| j.s <= s) {
-                    let t = log_time(j.s, origin);
-                    joint_data.clear();
-                    encode_joint(encoding, j, &mut joint_data);
-                    write_message(&mut w, joints_ch, stats.joints as u32, t, &joint_data)
-                        .map_err(err)?;
-                    stats.joints += 1;
+        |c, worker: &mut ChunkWorker, sealed: &mut SealedChunk| {
+            let range = ranges[c].clone();
+            let mut next = if c == 0 { 0 } else { joint_ends[c - 1] };
+            let end = joint_ends[c];
+            let ChunkWorker {
+                nodes,
+                builder,
+                compressor,
+            } = worker;
+            let mut add_joints_to = |builder: &mut ChunkBuilder, s: f64| {
+                while next < end && joints[next].s <= s {
+                    let j = &joints[next];
+                    builder.message(joints_ch, next as u32, log_time(j.s, origin), |out| {
+                        encode_joint(encoding, j, out)
+                    });
+                    next += 1;
                 }
-                let t = log_time(s, origin);
-                write_message(&mut w, nodes_ch, stats.nodes as u32, t, &text[start..end])
-                    .map_err(err)?;
-                stats.nodes += 1;
-                start = end;
+            };
+            nodes.clear();
+            // Mesh chunk by mesh chunk: a node's last bits depend on where its
+            // run of nodes starts, and the CSV starts one every CHUNK_NODES.
+            for start in range.clone().step_by(CHUNK_NODES) {
+                mesh.nodes_into(start..(start + CHUNK_NODES).min(range.end), nodes);
             }
+            for (i, node) in range.zip(nodes.iter()) {
+                let s = node.state.s;
+                add_joints_to(builder, s);
+                builder.message(nodes_ch, i as u32, log_time(s, origin), |out| {
+                    encode_node(encoding, &NodeRow::from(node), out)
+                });
+            }
+            add_joints_to(builder, f64::INFINITY);
+            builder.seal(compressor, sealed);
+        },
+        |_, sealed: &mut SealedChunk| {
+            w.chunk(sealed).map_err(err)?;
+            stats.nodes += sealed.count(nodes_ch);
+            stats.joints += sealed.count(joints_ch);
             progress(stats.nodes);
             Ok::<(), Error>(())
         },
     )?;
     w.finish().map_err(err)?;
     Ok(stats)
+}
+
+/// What each worker keeps from chunk to chunk.
+struct ChunkWorker {
+    nodes: Vec<Node>,
+    builder: ChunkBuilder,
+    compressor: ChunkCompressor,
 }
 
 #[cfg(test)]
