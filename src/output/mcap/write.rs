@@ -136,10 +136,9 @@ pub struct McapOptions {
 /// Writes the MCAP file of a build into `out` (a temporary file; `path` names
 /// it in errors), calling `progress` with the node records written so far.
 ///
-/// Node records are encoded in parallel chunk by chunk and written in
-/// order, with each joint record just before its node; memory stays bounded
-/// by a few chunks. The writer is finished explicitly so that its errors are
-/// reported.
+/// Node records are encoded and compressed in parallel chunk by chunk and
+/// appended in order, with each joint record just before the first node at
+/// or past it; memory stays bounded by a few chunks per worker.
 pub fn write_mcap(
     mesh: &Mesh<'_>,
     joints: &[JointRow],
