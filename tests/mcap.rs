@@ -117,6 +117,10 @@ fn check_python_view(encoding: &str) {
         assert_eq!(ch[topic]["message_encoding"], message_encoding, "{topic}");
         assert_eq!(ch[topic]["count"], count, "{topic} in the statistics");
         assert_eq!(view["counted"][topic], count, "{topic} read");
+        assert_eq!(
+            view["streamed"][topic], count,
+            "{topic} read with CRCs checked"
+        );
     }
     assert_eq!(ch.as_object().unwrap().len(), 5);
     let run = &view["metadata"]["trackprep"];

@@ -4,8 +4,10 @@ schema name and encodings and message counts, the metadata records, and the
 decoded first N node messages. Every message is decoded with the schema its
 channel declares: JSON messages are validated against their JSON Schema, and
 protobuf messages are decoded by `mcap-protobuf-support` from the
-FileDescriptorSet embedded in the file (no .proto file at hand). Used by
-tests/mcap.rs.
+FileDescriptorSet embedded in the file (no .proto file at hand). The file is
+also read once from start to end by the package's stream reader, which
+checks every chunk's CRC and the data section's CRC, and its messages are
+counted per topic ("streamed"). Used by tests/mcap.rs.
 
     python3 tests/read_mcap.py FILE.mcap [N]
 """
@@ -14,6 +16,8 @@ import sys
 
 import jsonschema
 from mcap.reader import make_reader
+from mcap.records import Channel, Message
+from mcap.stream_reader import StreamReader
 from mcap_protobuf.decoder import DecoderFactory
 
 
@@ -65,10 +69,18 @@ def main():
             if channel.topic == "/track/nodes" and len(nodes) < n:
                 record["_log_time"] = message.log_time
                 nodes.append(record)
+    topics, streamed = {}, {}
+    for record in StreamReader(path, validate_crcs=True).records:
+        if isinstance(record, Channel):
+            topics[record.id] = record.topic
+        elif isinstance(record, Message):
+            topic = topics[record.channel_id]
+            streamed[topic] = streamed.get(topic, 0) + 1
     print(json.dumps({
         "library": header.library,
         "channels": channels,
         "counted": counted,
+        "streamed": streamed,
         "metadata": metadata,
         "chunks": len(summary.chunk_indexes),
         "nodes": nodes,
