@@ -204,17 +204,6 @@ impl ChunkCompressor {
     }
 }
 
-impl Compression {
-    /// The chunk record's name of the compression.
-    fn name(self) -> &'static str {
-        match self {
-            Compression::Zstd => "zstd",
-            Compression::Lz4 => "lz4",
-            Compression::None => "",
-        }
-    }
-}
-
 /// A chunk record and its message index records, ready to append.
 #[derive(Debug)]
 pub struct SealedChunk {

@@ -83,12 +83,12 @@ pub enum Compression {
 }
 
 impl Compression {
-    /// The mcap crate's setting.
-    pub fn to_mcap(self) -> Option<mcap::Compression> {
+    /// The name a chunk record gives the compression (MCAP spec).
+    pub fn name(self) -> &'static str {
         match self {
-            Compression::Zstd => Some(mcap::Compression::Zstd),
-            Compression::Lz4 => Some(mcap::Compression::Lz4),
-            Compression::None => None,
+            Compression::Zstd => "zstd",
+            Compression::Lz4 => "lz4",
+            Compression::None => "",
         }
     }
 }

@@ -30,8 +30,8 @@ const NODES_PER_CHUNK: usize = 4 * CHUNK_NODES;
 
 /// The zstd level of an encoding's chunks. Protobuf records are mostly
 /// float bits, on which level -1 compresses about 20 % faster than level 1
-/// for compressed records 2.5 % larger, and that keeps an MCAP build near the CSV's time;
-/// JSON text compresses far better at level 1 (115 MB against 173 MB for a
+/// for compressed records 2.5 % larger, and that keeps an MCAP build near
+/// the CSV's time; JSON text compresses far better at level 1 (115 MB against 173 MB for a
 /// million nodes), and JSON is the slow, readable choice anyway.
 fn zstd_level(encoding: Encoding) -> i32 {
     match encoding {
