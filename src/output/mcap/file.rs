@@ -53,6 +53,23 @@ where
         .expect("serializing into memory cannot fail");
 }
 
+/// Appends record `opcode` whose body is `value`, serialized as the mcap
+/// crate serializes it.
+fn append_value<T>(out: &mut Vec<u8>, opcode: u8, value: &T)
+where
+    T: for<'a> BinWrite<Args<'a> = ()>,
+{
+    append_record(out, opcode, |b| append_le(b, value));
+}
+
+/// `bounds` widened to take in `[lo, hi]`.
+fn widen(bounds: Option<(u64, u64)>, (lo, hi): (u64, u64)) -> (u64, u64) {
+    match bounds {
+        None => (lo, hi),
+        Some((a, b)) => (a.min(lo), b.max(hi)),
+    }
+}
+
 /// The message records of one chunk, in the order they were added.
 #[derive(Debug, Default)]
 pub struct ChunkBuilder {
@@ -86,10 +103,7 @@ impl ChunkBuilder {
             Some((_, entries)) => entries.push(entry),
             None => self.indexes.push((channel_id, vec![entry])),
         }
-        self.bounds = Some(match self.bounds {
-            None => (log_time, log_time),
-            Some((a, b)) => (a.min(log_time), b.max(log_time)),
-        });
+        self.bounds = Some(widen(self.bounds, (log_time, log_time)));
     }
 
     /// Whether no message was added since the last seal.
@@ -279,15 +293,11 @@ impl<W: Write> McapFile<W> {
             bounds: None,
         };
         let mut bytes = mcap::MAGIC.to_vec();
-        append_record(&mut bytes, op::HEADER, |b| {
-            append_le(
-                b,
-                &Header {
-                    profile: String::new(),
-                    library: library.into(),
-                },
-            )
-        });
+        let header = Header {
+            profile: String::new(),
+            library: library.into(),
+        };
+        append_value(&mut bytes, op::HEADER, &header);
         file.put(&bytes)?;
         Ok(file)
     }
@@ -329,19 +339,15 @@ impl<W: Write> McapFile<W> {
         metadata: &BTreeMap<String, String>,
     ) -> io::Result<u16> {
         let id = self.channels.len() as u16 + 1;
+        let channel = Channel {
+            id,
+            schema_id,
+            topic: topic.into(),
+            message_encoding: message_encoding.into(),
+            metadata: metadata.clone(),
+        };
         let mut bytes = Vec::new();
-        append_record(&mut bytes, op::CHANNEL, |b| {
-            append_le(
-                b,
-                &Channel {
-                    id,
-                    schema_id,
-                    topic: topic.into(),
-                    message_encoding: message_encoding.into(),
-                    metadata: metadata.clone(),
-                },
-            )
-        });
+        append_value(&mut bytes, op::CHANNEL, &channel);
         self.put(&bytes)?;
         self.channels.push(bytes);
         self.counts.insert(id, 0);
@@ -350,16 +356,12 @@ impl<W: Write> McapFile<W> {
 
     /// Writes a metadata record.
     pub fn metadata(&mut self, name: &str, metadata: BTreeMap<String, String>) -> io::Result<()> {
+        let record = Metadata {
+            name: name.into(),
+            metadata,
+        };
         let mut bytes = Vec::new();
-        append_record(&mut bytes, op::METADATA, |b| {
-            append_le(
-                b,
-                &Metadata {
-                    name: name.into(),
-                    metadata,
-                },
-            )
-        });
+        append_value(&mut bytes, op::METADATA, &record);
         self.metadata_indexes.push(MetadataIndex {
             offset: self.position,
             length: bytes.len() as u64,
@@ -377,10 +379,7 @@ impl<W: Write> McapFile<W> {
         self.position += chunk.bytes.len() as u64;
         let (t0, t1) = chunk.bounds.unwrap_or((0, 0));
         if let Some(b) = chunk.bounds {
-            self.bounds = Some(match self.bounds {
-                None => b,
-                Some((a, z)) => (a.min(b.0), z.max(b.1)),
-            });
+            self.bounds = Some(widen(self.bounds, b));
         }
         for &(id, n) in &chunk.counts {
             *self.counts.entry(id).or_default() += n;
@@ -407,15 +406,11 @@ impl<W: Write> McapFile<W> {
     /// chunk and metadata indexes, their offsets) and the footer; returns
     /// the output, flushed.
     pub fn finish(mut self) -> io::Result<W> {
+        let data_end = DataEnd {
+            data_section_crc: self.crc.clone().finalize(),
+        };
         let mut end = Vec::new();
-        append_record(&mut end, op::DATA_END, |b| {
-            append_le(
-                b,
-                &DataEnd {
-                    data_section_crc: self.crc.clone().finalize(),
-                },
-            )
-        });
+        append_value(&mut end, op::DATA_END, &data_end);
         self.put(&end)?;
 
         let summary_start = self.position;
@@ -451,21 +446,21 @@ impl<W: Write> McapFile<W> {
             channel_message_counts: self.counts.clone(),
         };
         group(&mut summary, op::STATISTICS, &mut |s| {
-            append_record(s, op::STATISTICS, |b| append_le(b, &statistics))
+            append_value(s, op::STATISTICS, &statistics)
         });
         group(&mut summary, op::CHUNK_INDEX, &mut |s| {
             for index in &self.chunk_indexes {
-                append_record(s, op::CHUNK_INDEX, |b| append_le(b, index));
+                append_value(s, op::CHUNK_INDEX, index);
             }
         });
         group(&mut summary, op::METADATA_INDEX, &mut |s| {
             for index in &self.metadata_indexes {
-                append_record(s, op::METADATA_INDEX, |b| append_le(b, index));
+                append_value(s, op::METADATA_INDEX, index);
             }
         });
         let summary_offset_start = summary_start + summary.len() as u64;
         for offset in &offsets {
-            append_record(&mut summary, op::SUMMARY_OFFSET, |b| append_le(b, offset));
+            append_value(&mut summary, op::SUMMARY_OFFSET, offset);
         }
         // The footer's CRC covers the summary and the footer up to the CRC itself.
         summary.push(op::FOOTER);
