@@ -115,6 +115,18 @@ fn source(path: PathBuf, text: Option<String>) -> Source {
 #[pyclass(frozen, module = "trackprep._native")]
 struct TrackHandle {
     input: TrackInput,
+    /// The irregularities the rails carry (`build(..., irregularities=)`).
+    irregularities: Option<std::sync::Arc<trackprep::irregularities::Series>>,
+}
+
+impl TrackHandle {
+    /// The canting of `track`, with the irregularities the rails carry.
+    fn canting(&self, track: &trackprep::geometry::Track) -> trackprep::rails::Canting {
+        match &self.irregularities {
+            Some(series) => trackprep::rails::Canting::with_irregularities(track, series),
+            None => trackprep::rails::Canting::of(track),
+        }
+    }
 }
 
 /// The columns of `<name>.rails.csv` of a built track (SPEC section 7):
@@ -126,7 +138,7 @@ fn rail_columns<'py>(py: Python<'py>, handle: &TrackHandle) -> PyResult<Bound<'p
     let rows = py.detach(|| {
         let track = input.track();
         let mesh = trackprep::mesh::Mesh::new(&track, input.settings.spacing);
-        rail_rows(&mesh, &trackprep::rails::Canting::of(&track))
+        rail_rows(&mesh, &handle.canting(&track))
     });
     let list = PyList::empty(py);
     for c in &RAIL_COLUMNS {
@@ -141,11 +153,11 @@ fn rail_columns<'py>(py: Python<'py>, handle: &TrackHandle) -> PyResult<Bound<'p
 #[pyfunction]
 fn rail_joint_columns<'py>(py: Python<'py>, handle: &TrackHandle) -> PyResult<Bound<'py, PyList>> {
     use trackprep::columns::rails::RAIL_JOINT_COLUMNS;
-    use trackprep::rails::{rail_joints, Canting};
+    use trackprep::rails::rail_joints;
     let input = &handle.input;
     let joints: Vec<_> = py.detach(|| {
         let track = input.track();
-        let canting = Canting::of(&track);
+        let canting = handle.canting(&track);
         rail_joints(&track, &canting).collect()
     });
     let list = PyList::empty(py);
@@ -217,7 +229,8 @@ fn joint_arrays<'py>(py: Python<'py>, built: &BuiltColumns) -> PyResult<Bound<'p
 #[pyfunction]
 #[pyo3(signature = (path=None, text=None, label="DataFrame", name="dataframe", spacing=None,
     cant_base=None, gravity=None, bank_formula=None, bank_interpolation=None,
-    stationing=None, alignment=None, cant_pivot=None))]
+    stationing=None, alignment=None, cant_pivot=None, irregularities=None,
+    irregularities_text=None, irregularities_layout=None))]
 #[allow(clippy::too_many_arguments)]
 fn build<'py>(
     py: Python<'py>,
@@ -233,6 +246,9 @@ fn build<'py>(
     stationing: Option<&str>,
     alignment: Option<String>,
     cant_pivot: Option<&str>,
+    irregularities: Option<PathBuf>,
+    irregularities_text: Option<String>,
+    irregularities_layout: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
     let overrides = SettingsOverride {
         spacing,
@@ -246,7 +262,21 @@ fn build<'py>(
     let label = label.to_string();
     let name = name.to_string();
     // The work runs without the interpreter lock: other Python threads go on.
-    let built: Result<Vec<(TrackInput, BuiltColumns)>, Error> = py.detach(move || {
+    type Built = (
+        Vec<(TrackInput, BuiltColumns)>,
+        Option<std::sync::Arc<trackprep::irregularities::Series>>,
+    );
+    let built: Result<Built, Error> = py.detach(move || {
+        use trackprep::irregularities::measured::{parse, read, Layout};
+        let layout = match &irregularities_layout {
+            Some(l) => Layout::load(l)?,
+            None => Layout::default(),
+        };
+        let measured = match (irregularities, irregularities_text) {
+            (_, Some(text)) => Some(parse(Path::new("irregularities DataFrame"), &text, &layout)?),
+            (Some(path), None) => Some(read(&path, &layout)?),
+            (None, None) => None,
+        };
         let inputs = match (path, text) {
             (Some(path), _) => {
                 trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?.0
@@ -268,21 +298,34 @@ fn build<'py>(
             }
             (None, None) => return Err(Error::Usage("build needs a path or a table".into())),
         };
-        Ok(inputs
+        if let Some(m) = &measured {
+            for input in &inputs {
+                let (start, end) = input.track().stations();
+                m.check_covers(start, end)?;
+            }
+        }
+        let built = inputs
             .into_iter()
             .map(|input| {
                 let columns = BuiltColumns::of(&input);
                 (input, columns)
             })
-            .collect())
+            .collect();
+        Ok((built, measured.map(|m| std::sync::Arc::new(m.series))))
     });
-    let built = built.map_err(|e| track_error(py, e))?;
+    let (built, series) = built.map_err(|e| track_error(py, e))?;
     let list = PyList::empty(py);
     for (input, mut columns) in built {
         let nodes = node_arrays(py, &mut columns)?;
         let joints = joint_arrays(py, &columns)?;
         let name = input.name.clone();
-        let handle = Py::new(py, TrackHandle { input })?;
+        let handle = Py::new(
+            py,
+            TrackHandle {
+                input,
+                irregularities: series.clone(),
+            },
+        )?;
         list.append((
             handle,
             name,

@@ -378,3 +378,27 @@ def test_rails_are_the_rails_files_of_the_cli(tmp_path):
     joints = pd.read_csv(tmp_path / "ramp_linear.rail_joints.csv")
     pd.testing.assert_frame_equal(built.rail_joints, joints, check_exact=True)
     assert built.rail_joints["right_kink"].max() > 2.4e-3
+
+
+def test_build_with_irregularities_gives_the_cli_irregular_rails(tmp_path):
+    line = DATA / "irregularities" / "line.toml"
+    series = trackprep.irregularities(line, spectrum="fra:4", seed=7)
+    csv = tmp_path / "series.csv"
+    cli("irregularities", line, "--spectrum", "fra:4", "--seed", "7", "--out", tmp_path, "-q")
+    cli("build", line, "--rails", "--irregularities", tmp_path / "line.irregularities.csv", "--out", tmp_path, "-q")
+    expected = pd.read_csv(tmp_path / "line.rails.csv")
+    design = trackprep.build(line).rails
+    # A DataFrame (pandas and polars) and a path give the CLI's rails to the last bit.
+    for source in (series, pl.from_pandas(series), tmp_path / "line.irregularities.csv"):
+        built = trackprep.build(line, irregularities=source)
+        assert (built.rails.to_numpy() == expected.to_numpy()).all()
+    joints = pd.read_csv(tmp_path / "line.rail_joints.csv")
+    pd.testing.assert_frame_equal(built.rail_joints, joints, check_exact=True)
+    # The irregularities move the rails: millimetres off the design.
+    moved = (built.rails["left_z"] - design["left_z"]).abs().max()
+    assert 1e-4 < moved < 0.1
+    # A series that does not cover the track is refused, naming what is missing.
+    with pytest.raises(trackprep.InputError) as caught:
+        trackprep.build(line, irregularities=series[series["station"] < 100.0])
+    assert "irregularities DataFrame" in str(caught.value)
+    del csv

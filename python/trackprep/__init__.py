@@ -267,6 +267,8 @@ def build(
     stationing: Optional[str] = None,
     alignment: Optional[str] = None,
     cant_pivot: Optional[str] = None,
+    irregularities: Optional[Source] = None,
+    irregularities_layout: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Build:
     """Builds a track and meshes it into nodal frames, as ``trackprep build``.
 
@@ -286,6 +288,13 @@ def build(
         cant_pivot: the line the track is canted about, ``"centreline"``,
             ``"low_rail"``, ``"high_rail"``, ``"left_rail"`` or
             ``"right_rail"`` (``--cant-pivot``; SPEC section 7).
+        irregularities: irregularities the rails carry (``build
+            --irregularities FILE --rails``): a path to a series by station, or
+            a pandas or polars DataFrame with its columns (``station`` and the
+            rail or centre channels in metres, as :func:`irregularities`
+            returns). ``.rails`` and ``.rail_joints`` then carry them.
+        irregularities_layout: the layout TOML of another file layout
+            (``--irregularities-layout``: column names, units, signs).
 
     Returns:
         A :class:`Build`; ``.nodes`` and ``.joints`` are pandas DataFrames
@@ -307,6 +316,19 @@ def build(
         alignment=alignment,
         cant_pivot=cant_pivot,
     )
+    if irregularities is not None:
+        irregular_text = table_csv(irregularities)
+        if irregular_text is not None:
+            options["irregularities_text"] = irregular_text
+        elif isinstance(irregularities, (str, os.PathLike)):
+            options["irregularities"] = os.fspath(irregularities)
+        else:
+            raise TypeError(
+                "build(irregularities=) takes a path or a pandas or polars DataFrame, "
+                f"not {type(irregularities).__name__}"
+            )
+    if irregularities_layout is not None:
+        options["irregularities_layout"] = os.fspath(irregularities_layout)
     text = table_csv(source)
     if text is not None:
         built = _native.build(text=text, **options)

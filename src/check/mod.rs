@@ -20,8 +20,10 @@ pub mod plot;
 pub mod profile;
 pub mod render;
 pub mod speed;
+mod surface;
 
 use crate::geometry::{Segment, Track};
+use crate::irregularities::Series;
 use profile::{Level, Profile, Quantity, Rule};
 use speed::SpeedProfile;
 
@@ -105,6 +107,8 @@ pub enum SkipKind {
     NoSpeedInBand,
     /// A cant excess rule without `--min-speed`.
     NeedsMinSpeed,
+    /// A rule on the irregularities without `--irregularities`.
+    NeedsIrregularities,
     /// Nothing of what the rule bounds on this track (no curve, no transition, no joint where the deficiency jumps).
     NothingToCheck,
 }
@@ -117,6 +121,8 @@ impl SkipKind {
             (SkipKind::NoSpeedInBand, _) => "with no speed in their band",
             (SkipKind::NeedsMinSpeed, 1) => "needs --min-speed",
             (SkipKind::NeedsMinSpeed, _) => "need --min-speed",
+            (SkipKind::NeedsIrregularities, 1) => "needs --irregularities",
+            (SkipKind::NeedsIrregularities, _) => "need --irregularities",
             (SkipKind::NothingToCheck, _) => "with nothing to check on this track",
         }
     }
@@ -126,6 +132,7 @@ impl SkipKind {
         match self {
             SkipKind::NoSpeedInBand => "no_speed_in_band",
             SkipKind::NeedsMinSpeed => "needs_min_speed",
+            SkipKind::NeedsIrregularities => "needs_irregularities",
             SkipKind::NothingToCheck => "nothing_to_check",
         }
     }
@@ -268,6 +275,7 @@ impl<'a> Context<'a> {
             | Quantity::TorsionJump
             | Quantity::BalanceSpeed
             | Quantity::RailKink => return None,
+            _ => return None,
         })
     }
 }
@@ -324,7 +332,8 @@ fn point(seg: &Segment, t: f64, v: f64) -> Point {
 
 /// Where a quantity is evaluated.
 fn is_along_track(q: Quantity) -> bool {
-    !matches!(
+    !q.is_surface()
+        && !matches!(
         q,
         Quantity::CantDeficiencyChange
             | Quantity::TransitionLength
@@ -432,6 +441,18 @@ impl Tracker {
 /// # Ok(()) }
 /// ```
 pub fn check(track: &Track, profile: &Profile, options: &Options) -> Outcome {
+    check_with(track, profile, options, None)
+}
+
+/// Checks `track` with the irregularities `series` against `profile`: as
+/// [`check`], and the surface rules (warp, twist, deviations, standard
+/// deviations) on the design plus the irregularities.
+pub fn check_with(
+    track: &Track,
+    profile: &Profile,
+    options: &Options,
+    series: Option<&Series>,
+) -> Outcome {
     let ctx = Context::new(track, options.min_speed);
     let rules = &profile.rules;
     let mut trackers: Vec<Tracker> = rules.iter().map(|_| Tracker::new()).collect();
@@ -472,6 +493,7 @@ pub fn check(track: &Track, profile: &Profile, options: &Options) -> Outcome {
     }
     joint_rules(track, &ctx, rules, speed, &mut trackers);
     transition_rules(track, rules, speed, &mut trackers);
+    surface::rules(track, series, rules, speed, &mut trackers);
     let results = rules
         .iter()
         .zip(trackers)
@@ -481,6 +503,11 @@ pub fn check(track: &Track, profile: &Profile, options: &Options) -> Outcome {
                 None
             } else if rule.quantity == Quantity::CantExcess && options.min_speed.is_none() {
                 skip(SkipKind::NeedsMinSpeed, "needs --min-speed".to_string())
+            } else if rule.quantity.needs_irregularities() && series.is_none() {
+                skip(
+                    SkipKind::NeedsIrregularities,
+                    "needs --irregularities".to_string(),
+                )
             } else if (rule.speed_above.is_some() || rule.speed_up_to.is_some())
                 && !speed
                     .ranges
@@ -498,6 +525,8 @@ pub fn check(track: &Track, profile: &Profile, options: &Options) -> Outcome {
                     }
                     Quantity::TransitionLength => "no transition",
                     Quantity::Radius => "no curve",
+                    _ if rule.on == Some(profile::Alignment::Tangent) => "no tangent track",
+                    _ if rule.on == Some(profile::Alignment::Curve) => "no curved track",
                     _ => "nowhere on this track",
                 };
                 skip(SkipKind::NothingToCheck, why.to_string())

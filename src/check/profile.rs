@@ -47,6 +47,36 @@ pub enum Quantity {
     /// The larger rail's kink at a joint: the angle between its tangents
     /// either side (SPEC section 7) [rad].
     RailKink,
+    /// The largest difference of the total cross level (design cant plus
+    /// irregularity) between two points less than `window` apart (FRA's
+    /// warp: 62 ft) [m].
+    Warp,
+    /// |c(s) − c(s − l)|/l, the twist of the total cross level c over a base
+    /// l = `window` (EN 13848-1) [m/m].
+    Twist,
+    /// The larger rail's vertical irregularity at the middle of a chord of
+    /// `window` minus the mean of its ends (FRA: deviation from uniform
+    /// profile at the mid-ordinate of a 62 ft chord) [m]; needs irregularities.
+    ProfileDeviation,
+    /// The same for the rails' lateral irregularity (FRA: alinement
+    /// deviation from uniformity) [m]; needs irregularities.
+    AlignmentDeviation,
+    /// |cross-level irregularity|, the deviation from the design cross level
+    /// (FRA, on tangent track: from zero cross level) [m]; needs irregularities.
+    CrossLevelDeviation,
+    /// The larger rail's standard deviation of vertical irregularity in
+    /// EN 13848 band D1 (3–25 m), per section of `window` (200 m by default) [m].
+    SdVerticalD1,
+    /// The same in band D2 (25–70 m) [m].
+    SdVerticalD2,
+    /// The same in band D3 (70–150 m) [m].
+    SdVerticalD3,
+    /// The larger rail's standard deviation of lateral irregularity in D1 (3–25 m) [m].
+    SdLateralD1,
+    /// The same in band D2 (25–70 m) [m].
+    SdLateralD2,
+    /// The same in band D3 (70–200 m) [m].
+    SdLateralD3,
 }
 
 /// The dimension of a quantity, which fixes the units a rule may use.
@@ -68,7 +98,7 @@ pub enum Dimension {
 
 impl Quantity {
     /// Every quantity, in report order.
-    pub const ALL: [Quantity; 17] = [
+    pub const ALL: [Quantity; 28] = [
         Quantity::Cant,
         Quantity::CantDeficiency,
         Quantity::CantExcess,
@@ -86,6 +116,17 @@ impl Quantity {
         Quantity::TorsionJump,
         Quantity::BalanceSpeed,
         Quantity::RailKink,
+        Quantity::Warp,
+        Quantity::Twist,
+        Quantity::ProfileDeviation,
+        Quantity::AlignmentDeviation,
+        Quantity::CrossLevelDeviation,
+        Quantity::SdVerticalD1,
+        Quantity::SdVerticalD2,
+        Quantity::SdVerticalD3,
+        Quantity::SdLateralD1,
+        Quantity::SdLateralD2,
+        Quantity::SdLateralD3,
     ];
 
     /// The name profiles and reports use.
@@ -108,6 +149,17 @@ impl Quantity {
             Quantity::TorsionJump => "torsion_jump",
             Quantity::BalanceSpeed => "balance_speed",
             Quantity::RailKink => "rail_kink",
+            Quantity::Warp => "warp",
+            Quantity::Twist => "twist",
+            Quantity::ProfileDeviation => "profile_deviation",
+            Quantity::AlignmentDeviation => "alignment_deviation",
+            Quantity::CrossLevelDeviation => "cross_level_deviation",
+            Quantity::SdVerticalD1 => "sd_vertical_d1",
+            Quantity::SdVerticalD2 => "sd_vertical_d2",
+            Quantity::SdVerticalD3 => "sd_vertical_d3",
+            Quantity::SdLateralD1 => "sd_lateral_d1",
+            Quantity::SdLateralD2 => "sd_lateral_d2",
+            Quantity::SdLateralD3 => "sd_lateral_d3",
         }
     }
 
@@ -122,13 +174,55 @@ impl Quantity {
             | Quantity::TransitionLength
             | Quantity::Elevation
             | Quantity::Unbalance
-            | Quantity::Runoff => Dimension::Length,
-            Quantity::CantGradient => Dimension::Gradient,
+            | Quantity::Runoff
+            | Quantity::Warp
+            | Quantity::ProfileDeviation
+            | Quantity::AlignmentDeviation
+            | Quantity::CrossLevelDeviation
+            | Quantity::SdVerticalD1
+            | Quantity::SdVerticalD2
+            | Quantity::SdVerticalD3
+            | Quantity::SdLateralD1
+            | Quantity::SdLateralD2
+            | Quantity::SdLateralD3 => Dimension::Length,
+            Quantity::CantGradient | Quantity::Twist => Dimension::Gradient,
             Quantity::CantRate | Quantity::CantDeficiencyRate => Dimension::CantRate,
             Quantity::Speed | Quantity::BalanceSpeed => Dimension::Speed,
             Quantity::FrenetBankJump | Quantity::RailKink => Dimension::Angle,
             Quantity::TorsionJump => Dimension::PerLength,
         }
+    }
+
+    /// Whether it is a quantity of the track surface, evaluated at the
+    /// stations of the irregularity series (or of the design alone).
+    pub fn is_surface(self) -> bool {
+        matches!(
+            self,
+            Quantity::Warp
+                | Quantity::Twist
+                | Quantity::ProfileDeviation
+                | Quantity::AlignmentDeviation
+                | Quantity::CrossLevelDeviation
+        ) || self.sd_band().is_some()
+    }
+
+    /// Whether it is measured on the irregularities alone, so that a track
+    /// without them has nothing to check.
+    pub fn needs_irregularities(self) -> bool {
+        self.is_surface() && !matches!(self, Quantity::Warp | Quantity::Twist)
+    }
+
+    /// Of a standard-deviation quantity: whether it is vertical, and its band (0 = D1).
+    pub fn sd_band(self) -> Option<(bool, usize)> {
+        Some(match self {
+            Quantity::SdVerticalD1 => (true, 0),
+            Quantity::SdVerticalD2 => (true, 1),
+            Quantity::SdVerticalD3 => (true, 2),
+            Quantity::SdLateralD1 => (false, 0),
+            Quantity::SdLateralD2 => (false, 1),
+            Quantity::SdLateralD3 => (false, 2),
+            _ => return None,
+        })
     }
 
     /// The unit a report gives it in where no rule names one.
@@ -227,10 +321,33 @@ pub struct Rule {
     pub speed_above: Option<f64>,
     /// Upper end of the speed band [m/s], inclusive.
     pub speed_up_to: Option<f64>,
-    /// The window of a runoff rule [m].
+    /// The window of a runoff or warp rule, the base of a twist rule, the
+    /// chord of a deviation rule, the section of a standard deviation [m].
     pub window: Option<f64>,
+    /// Where on the track a surface rule applies: tangent or curved track (both if `None`).
+    pub on: Option<Alignment>,
     /// Where the value comes from.
     pub source: String,
+}
+
+/// Tangent or curved track, for the rules a standard states for one of them (FRA's alinement).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Alignment {
+    /// Where the design curvature is zero.
+    Tangent,
+    /// Where it is not (curves and transitions).
+    Curve,
+}
+
+impl Alignment {
+    /// The name profiles and reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Alignment::Tangent => "tangent",
+            Alignment::Curve => "curve",
+        }
+    }
 }
 
 impl Rule {
@@ -291,6 +408,7 @@ struct RuleFile {
     speed_above: Option<toml::Spanned<f64>>,
     speed_up_to: Option<toml::Spanned<f64>>,
     window: Option<f64>,
+    on: Option<Alignment>,
     source: String,
 }
 
@@ -468,16 +586,36 @@ pub fn parse(path: &Path, text: &str) -> Result<Profile, Error> {
                 ));
             }
         }
-        let window = match (r.quantity, r.window) {
-            (Quantity::Runoff, Some(w)) if w.is_finite() && w > 0.0 => Some(w),
-            (Quantity::Runoff, _) => {
+        let needs_window = matches!(
+            r.quantity,
+            Quantity::Runoff
+                | Quantity::Warp
+                | Quantity::Twist
+                | Quantity::ProfileDeviation
+                | Quantity::AlignmentDeviation
+        );
+        let may_window = needs_window || r.quantity.sd_band().is_some();
+        let window = match r.window {
+            Some(w) if may_window && w.is_finite() && w > 0.0 && w <= 1e5 => Some(w),
+            None if !needs_window => None,
+            Some(_) | None if may_window => {
+                return Err(bad(format!(
+                    "a {} rule needs `window` = a length above 0 and up to 100000 in metres",
+                    r.quantity.name()
+                )))
+            }
+            _ => {
                 return Err(bad(
-                    "a runoff rule needs `window` = a length > 0 in metres".into()
+                    "`window` belongs to runoff, warp, twist, deviation and standard-deviation rules"
+                        .into(),
                 ))
             }
-            (_, Some(_)) => return Err(bad("`window` belongs to runoff rules".into())),
-            (_, None) => None,
         };
+        if r.on.is_some() && !r.quantity.is_surface() {
+            return Err(bad(
+                "`on` belongs to warp, twist, deviation and standard-deviation rules".into(),
+            ));
+        }
         if r.source.trim().is_empty() {
             return Err(bad("no source: expected where the value comes from".into()));
         }
@@ -492,6 +630,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Profile, Error> {
             speed_above: above,
             speed_up_to: up_to,
             window,
+            on: r.on,
             source: r.source.clone(),
         });
     }

@@ -4,7 +4,7 @@ use super::speed::{Speed, SpeedUnit};
 use super::SettingsArgs;
 use crate::check::render::{render_to, Format};
 use crate::check::speed::SpeedProfile;
-use crate::check::{check, profile, speed, Options};
+use crate::check::{check_with, profile, speed, Options};
 use crate::error::{EXIT_FAILURE, EXIT_OK};
 use clap::Args;
 use std::path::PathBuf;
@@ -17,7 +17,9 @@ Profiles shipped: en13803, tsi-inf, tsi-inf-mixed, fra-213-class-1 … fra-213-c
 prints them with their titles); a path to a .toml file of the same form checks your own. \
 Each rule bounds one quantity (cant, cant_deficiency, cant_excess, cant_gradient, cant_rate, \
 cant_deficiency_rate, cant_deficiency_change, radius, transition_length, elevation, unbalance, \
-runoff, speed, frenet_bank_jump, torsion_jump, balance_speed), computed from the built track.
+runoff, speed, frenet_bank_jump, torsion_jump, balance_speed, rail_kink), computed from the built track, \
+and the surface quantities (warp, twist, profile_deviation, alignment_deviation, cross_level_deviation, \
+sd_vertical_d1 … sd_lateral_d3) of the design with --irregularities.
 
 Exit codes: 0 every rule holds, 1 a rule of a failing level is broken, 2 bad input.
 
@@ -56,6 +58,13 @@ pub struct CheckArgs {
     /// Also draw the checked quantities against their limits, as an SVG or PNG file.
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
+    /// Irregularities for the surface rules (warp, twist, profile and alinement deviations,
+    /// standard deviations): a series by station, as `quality --irregularities` reads it.
+    #[arg(long, value_name = "FILE.csv")]
+    pub irregularities: Option<PathBuf>,
+    /// The layout of the irregularities file (a TOML file, as for `quality`).
+    #[arg(long, value_name = "FILE.toml", requires = "irregularities")]
+    pub irregularities_layout: Option<PathBuf>,
     /// Print the shipped profiles and exit.
     #[arg(long)]
     pub list_profiles: bool,
@@ -146,7 +155,12 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, crate::Error> {
         },
     };
     let format = super::plot_format(args.plot.as_deref())?;
-    let outcome = check(&track, &profile, &options);
+    let measured = super::quality::read_series(
+        args.irregularities.as_deref(),
+        args.irregularities_layout.as_deref(),
+        &track,
+    )?;
+    let outcome = check_with(&track, &profile, &options, measured.as_ref().map(|m| &m.series));
     if let (Some(plot), Some(format)) = (&args.plot, format) {
         let bytes = crate::check::plot::render(
             &track,

@@ -97,7 +97,7 @@ pub fn run(args: &IrregularitiesArgs) -> Result<ExitCode, crate::Error> {
         let series = synthesis.series(&grid);
         let bytes = crate::irregularities::plot::render(
             &series,
-            &spectrum,
+            Some(&spectrum),
             band.omegas(),
             crate::plot::theme::Theme::Light,
             (1200, 1000),

@@ -17,7 +17,8 @@ use std::time::Instant;
 fig7 derivatives of the track angles; fig8 torsion, Frenet vs linear; fig9 balance speed, \
 Frenet vs linear vs track formula; fig10 z of the normal, Frenet vs linear; plan (x, y); \
 profile (s, z); rails (each rail's level and grade relative to the centreline, drawn only when asked \
-for: --only rails, of a track input). Each is written as <out>/<name>.<figure>.<format>; without --out, <out> is \
+for: --only rails, of a track input). With --irregularities FILE, the rails carry them, and \
+<name>.irregularities.<format> draws them along the line with their periodograms (against --spectrum). Each is written as <out>/<name>.<figure>.<format>; without --out, <out> is \
 <name>.plots beside the input (data/table1.toml → data/table1.plots/table1.fig5.png), \
 created if missing. A node file's left-hand limits at the joints come from <name>.joints.csv beside it, when present.
 
@@ -59,6 +60,17 @@ pub struct PlotArgs {
     /// Largest node spacing in metres for a track input [default: 1.0, or the TOML's].
     #[arg(long, value_name = "M", value_parser = positive, allow_negative_numbers = true)]
     pub spacing: Option<f64>,
+    /// Irregularities of a track input: the rails figure carries them, and a figure
+    /// `irregularities` draws them along the line with their periodograms
+    /// (a series by station, as `quality --irregularities` reads it).
+    #[arg(long, value_name = "FILE.csv")]
+    pub irregularities: Option<PathBuf>,
+    /// The layout of the irregularities file (a TOML file, as for `quality`).
+    #[arg(long, value_name = "FILE.toml", requires = "irregularities")]
+    pub irregularities_layout: Option<PathBuf>,
+    /// A spectrum to draw the periodograms against (fra:1 … fra:6, german:low, german:high, or a .toml file).
+    #[arg(long, value_name = "NAME|FILE", requires = "irregularities")]
+    pub spectrum: Option<String>,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -89,7 +101,28 @@ pub fn default_dir(input: &Path, name: &str) -> PathBuf {
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
     let rails = args.only.contains(&FigureId::Rails);
-    let (data, report) = load(&args.input, args.spacing, args.alignment.as_deref(), rails)?;
+    let measured = match &args.irregularities {
+        Some(path) => {
+            use crate::irregularities::measured::{read, Layout};
+            let layout = match &args.irregularities_layout {
+                Some(l) => Layout::load(l)?,
+                None => Layout::default(),
+            };
+            Some(read(path, &layout)?)
+        }
+        None => None,
+    };
+    let spectrum = match &args.spectrum {
+        Some(name) => Some(crate::irregularities::spectrum::Spectrum::resolve(name)?),
+        None => None,
+    };
+    let (data, report) = load(
+        &args.input,
+        args.spacing,
+        args.alignment.as_deref(),
+        rails,
+        measured.as_ref(),
+    )?;
     let dir = match &args.out {
         Some(d) => d.clone(),
         None => default_dir(&args.input, &data.name),
@@ -97,6 +130,12 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let lock = OutputLock::acquire(&dir)?;
     let mut inputs = Inputs::of([&args.input]);
     if let Some(p) = &report {
+        inputs.add(p);
+    }
+    for p in [&args.irregularities, &args.irregularities_layout]
+        .into_iter()
+        .flatten()
+    {
         inputs.add(p);
     }
     let mut figures = if args.only.is_empty() {
@@ -144,6 +183,31 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     for r in rendered {
         let (path, bytes) = r?;
         set.stage_bytes(&path, &bytes)?;
+    }
+    // The irregularities along the line and their periodograms, where given.
+    if let Some(m) = &measured {
+        let series = &m.series;
+        let series = match series.is_uniform() {
+            true => std::borrow::Cow::Borrowed(series),
+            false => std::borrow::Cow::Owned(series.resampled()),
+        };
+        let h = series.spacing();
+        let length = series.station[series.len() - 1] - series.station[0];
+        let omega = |lambda: f64| std::f64::consts::TAU / lambda;
+        let band = (omega(300.0_f64.min(length)), omega(1.0_f64.max(2.0 * h)));
+        for &format in &formats {
+            let path = dir.join(format!("{}.irregularities.{}", data.name, format.extension()));
+            let bytes = crate::irregularities::plot::render(
+                &series,
+                spectrum.as_ref(),
+                band,
+                args.theme,
+                (args.width, args.height.max(args.width * 5 / 6)),
+                format,
+            )
+            .map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
+            set.stage_bytes(&path, &bytes)?;
+        }
     }
     let written = set.commit()?;
     if !args.quiet {

@@ -56,11 +56,11 @@ pub fn smoothed_periodogram(y: &[f64], h: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// Renders the figure of `series` (made from `spectrum` over the band
-/// `omegas` [rad/m]) as `format`, `size` pixels.
+/// Renders the figure of `series` (made from `spectrum`, where there is
+/// one, over the band `omegas` [rad/m]) as `format`, `size` pixels.
 pub fn render(
     series: &Series,
-    spectrum: &Spectrum,
+    spectrum: Option<&Spectrum>,
     omegas: (f64, f64),
     theme: Theme,
     size: (u32, u32),
@@ -80,7 +80,7 @@ pub fn render(
 
 struct Figure<'a> {
     series: &'a Series,
-    spectrum: &'a Spectrum,
+    spectrum: Option<&'a Spectrum>,
     omegas: (f64, f64),
     theme: Theme,
 }
@@ -105,10 +105,13 @@ impl Drawing for Figure<'_> {
         let root = root.margin(px(8.0), 0, 0, 0);
         let root = root
             .titled(
-                &format!(
-                    "Irregularities ({}) and their periodograms against the spectrum",
-                    self.spectrum.name
-                ),
+                &match self.spectrum {
+                    Some(spectrum) => format!(
+                        "Irregularities ({}) and their periodograms against the spectrum",
+                        spectrum.name
+                    ),
+                    None => "Irregularities and their periodograms".to_string(),
+                },
                 (FAMILY, px(18.0)).into_font().color(&colors.foreground),
             )
             .map_err(err)?;
@@ -178,14 +181,15 @@ impl Drawing for Figure<'_> {
             .collect();
         let targets: Vec<Vec<(f64, f64)>> = CHANNELS
             .iter()
-            .map(|(ch, _)| {
-                (0..=200)
+            .map(|(ch, _)| match self.spectrum {
+                Some(spectrum) => (0..=200)
                     .map(|i| {
                         let w = w_lo * (w_hi / w_lo).powf(i as f64 / 200.0);
-                        (w, self.spectrum.psd(*ch).at(w))
+                        (w, spectrum.psd(*ch).at(w))
                     })
                     .filter(|&(_, p)| p > 0.0)
-                    .collect()
+                    .collect(),
+                None => Vec::new(),
             })
             .collect();
         let (mut p_lo, mut p_hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -226,7 +230,10 @@ impl Drawing for Figure<'_> {
                     colors.palette[k].stroke_width(px(2.0)),
                 ))
                 .map_err(err)?
-                .label(format!("{} (dashed: spectrum)", ch.name()))
+                .label(match self.spectrum {
+                    Some(_) => format!("{} (dashed: spectrum)", ch.name()),
+                    None => ch.name().to_string(),
+                })
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 16, y)], colors.palette[k].stroke_width(2))
                 });

@@ -16,6 +16,7 @@ use crate::columns::{Col, JointRow, NodeRow, Side, Q};
 use crate::error::{Error, InputError};
 use crate::format::csv::{csv_kind, CsvKind, JointsReader, NodeReader};
 use crate::geometry::Track;
+use crate::irregularities::Series;
 use crate::mesh::{Mesh, Node};
 use std::convert::Infallible;
 use std::io::{BufRead, Read};
@@ -70,27 +71,44 @@ pub type RailSample = (f64, [f64; 2], [f64; 2]);
 /// segments, so that it holds at most about [`RAIL_SAMPLES`].
 const RAIL_SAMPLES_PER_SEGMENT: usize = 200;
 const RAIL_SAMPLES: usize = 40_000;
+/// With irregularities: the largest sample step [m] of the rails figure…
+const IRREGULAR_STEP: f64 = 0.25;
+/// …as long as the figure holds at most about this many samples.
+const IRREGULAR_SAMPLES: usize = 400_000;
 
 impl PlotData {
     /// The data with the rails of `track` for the rails figure; none on a
     /// track of more segments than the figure has samples (it would show no ramp).
-    pub fn with_rails(mut self, track: &Track) -> PlotData {
-        self.rails = (track.segments().len() <= RAIL_SAMPLES / 2).then(|| RailRuns::of(track));
+    pub fn with_rails(mut self, track: &Track, irregularities: Option<&Series>) -> PlotData {
+        self.rails = (track.segments().len() <= RAIL_SAMPLES / 2)
+            .then(|| RailRuns::of(track, irregularities));
         self
     }
 }
 
 impl RailRuns {
-    /// The rails of `track`.
-    pub fn of(track: &Track) -> RailRuns {
+    /// The rails of `track`, carrying `irregularities` where given.
+    pub fn of(track: &Track, irregularities: Option<&Series>) -> RailRuns {
         use crate::geometry::Limit;
-        let canting = crate::rails::Canting::of(track);
+        let canting = match irregularities {
+            Some(series) => crate::rails::Canting::with_irregularities(track, series),
+            None => crate::rails::Canting::of(track),
+        };
         let segments = track.segments();
-        let n = (RAIL_SAMPLES / segments.len().max(1)).clamp(1, RAIL_SAMPLES_PER_SEGMENT);
+        let even = (RAIL_SAMPLES / segments.len().max(1)).clamp(1, RAIL_SAMPLES_PER_SEGMENT);
         let g = track.settings().gravity;
+        // Irregularities need the series' detail: a sample every
+        // IRREGULAR_STEP, as far as the total allows.
+        let total: f64 = segments.iter().map(|s| s.length()).sum();
+        let fine = irregularities.is_some();
+        let step = IRREGULAR_STEP.max(total / IRREGULAR_SAMPLES as f64);
         let runs = segments
             .iter()
             .map(|seg| {
+                let n = match fine {
+                    true => even.max((seg.length() / step).ceil() as usize),
+                    false => even,
+                };
                 (0..=n)
                     .map(|k| {
                         let t = seg.length() * k as f64 / n as f64;

@@ -91,7 +91,8 @@ impl ImageFormat {
 /// `spacing` when given) or from a node file (with the joints report beside
 /// it, `<name>.joints.csv`, for the left-hand limits at the joints);
 /// `alignment` picks one alignment of an IFC or LandXML file; with `rails`,
-/// a track input's rails are sampled for the rails figure.
+/// a track input's rails are sampled for the rails figure, carrying
+/// `irregularities` where given (which must cover the track).
 ///
 /// Returns the data and, for a node file, the joints report used, if any.
 pub fn load(
@@ -99,6 +100,7 @@ pub fn load(
     spacing: Option<f64>,
     alignment: Option<&str>,
     rails: bool,
+    irregularities: Option<&crate::irregularities::measured::Measured>,
 ) -> Result<(PlotData, Option<PathBuf>), Error> {
     match data::input_kind(path)? {
         data::InputKind::Track => {
@@ -111,11 +113,30 @@ pub fn load(
             let (name, spacing) = (input.name.clone(), input.settings.spacing);
             // The track holds all it needs: free the table before meshing.
             drop(input);
+            if let Some(m) = irregularities {
+                let (start, end) = track.stations();
+                m.check_covers(start, end)?;
+            }
             let data = PlotData::from_track(&name, &track, spacing);
-            let data = if rails { data.with_rails(&track) } else { data };
+            let series = irregularities.map(|m| &m.series);
+            let data = if rails {
+                data.with_rails(&track, series)
+            } else {
+                data
+            };
             Ok((data, None))
         }
         data::InputKind::Nodes => {
+            if irregularities.is_some() {
+                return Err(ArgumentError::new(
+                    "irregularities",
+                    format!(
+                        "applies to track inputs; {} is a node file, whose rails are not known",
+                        path.display()
+                    ),
+                )
+                .into());
+            }
             if spacing.is_some() {
                 return Err(ArgumentError::new(
                     "spacing",

@@ -544,3 +544,143 @@ fn the_rails_carry_the_irregularities_in_every_format_alike() {
         );
     }
 }
+
+/// `check --format json` of `track` with `series` against `profile`: (exit code, rules by id).
+fn check_json(
+    track: &Path,
+    series: Option<&Path>,
+    profile: &Path,
+) -> (i32, std::collections::HashMap<String, serde_json::Value>) {
+    let mut cmd = trackprep();
+    cmd.args([
+        "check",
+        track.to_str().unwrap(),
+        "--speed",
+        "100",
+        "--profile",
+        profile.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    if let Some(s) = series {
+        cmd.args(["--irregularities", s.to_str().unwrap()]);
+    }
+    let out = cmd.output().unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    let rules = json["rules"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["rule"].as_str().unwrap().to_string(), r.clone()))
+        .collect();
+    (out.status.code().unwrap(), rules)
+}
+
+/// A profile of one rule per `(id, quantity, max in mm or mm/m, extra TOML)`.
+fn surface_profile(dir: &Path, rules: &[(&str, &str, f64, &str)]) -> std::path::PathBuf {
+    let mut text = String::from("name = \"surface\"\ntitle = \"surface rules\"\n");
+    for (id, quantity, max, extra) in rules {
+        let unit = if *quantity == "twist" { "mm/m" } else { "mm" };
+        text.push_str(&format!(
+            "[[rule]]\nid = \"{id}\"\nquantity = \"{quantity}\"\nmax = {max}\nunit = \"{unit}\"\n{extra}\nsource = \"a test's own limit\"\n"
+        ));
+    }
+    write(dir, "surface.toml", &text)
+}
+
+#[test]
+fn check_bounds_twist_sd_and_mid_chord_deviations_with_their_closed_forms() {
+    let dir = tempfile::tempdir().unwrap();
+    let track = straight(dir.path(), 1000.0);
+    // Level a·sin(2πs/λ) with λ = 2c: on a chord c the mid-ordinate is
+    // a·sin(2πs/λ)·(1 − cos(πc/λ)), at most a. Alignment a·sin(2πs/10):
+    // its SD in D1 is a/√2, its mid-ordinate a·(1 − cos(πc/10)) at most. A
+    // cross-level ramp of 3 mm/m twists 3 mm/m on any base and warps 3 mm/m·w
+    // (a ramp has no mid-ordinate).
+    let (a, c) = (0.002, 18.8976);
+    let series = measured(dir.path(), 1000.0, 0.25, |s| {
+        let v = a * (std::f64::consts::PI * s / c).sin();
+        let lateral = a * (std::f64::consts::TAU * s / 10.0).sin();
+        [v, lateral, 0.003 * s, 0.0]
+    });
+    let profile = surface_profile(
+        dir.path(),
+        &[
+            ("twist", "twist", 2.9, "window = 3.0"),
+            ("warp", "warp", 60.0, "window = 18.8976"),
+            ("profile", "profile_deviation", 1.9, "window = 18.8976"),
+            ("sd_d1", "sd_lateral_d1", 1.5, ""),
+            ("alignment", "alignment_deviation", 1.0, "window = 18.8976"),
+            ("cross_level", "cross_level_deviation", 1e9, "on = \"curve\""),
+        ],
+    );
+    let (code, rules) = check_json(&track, Some(&series), &profile);
+    assert_eq!(code, 1, "twist, warp and profile break their limits");
+    let worst = |id: &str| rules[id]["worst"]["value"].as_f64().unwrap();
+    assert!((worst("twist") - 3.0).abs() < 1e-6, "{}", worst("twist"));
+    assert_eq!(rules["twist"]["result"], "FAIL");
+    // 3 mm/m over the samples less than 18.8976 m apart (18.75 m at 0.25 m).
+    assert!((worst("warp") - 3.0 * 18.75).abs() < 1e-6, "{}", worst("warp"));
+    assert!((worst("profile") / 2.0 - 1.0).abs() < 1e-3, "{}", worst("profile"));
+    assert_eq!(rules["profile"]["result"], "FAIL");
+    assert!((worst("sd_d1") / 1.414_213_56 - 1.0).abs() < 0.01, "{}", worst("sd_d1"));
+    assert_eq!(rules["sd_d1"]["result"], "pass");
+    let chord = 2.0 * (1.0 - (std::f64::consts::PI * c / 10.0).cos());
+    assert!((worst("alignment") / chord - 1.0).abs() < 0.05, "{} {chord}", worst("alignment"));
+    // A straight track has no curve for a rule `on = "curve"`.
+    assert_eq!(rules["cross_level"]["skipped"], "no curved track");
+}
+
+#[test]
+fn check_without_irregularities_checks_the_designs_warp_and_says_what_it_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    // Table 1's ramp: 38.1 mm over 15.24 m, 2.5 mm/m, shorter than 62 ft.
+    let (code, rules) = check_json(
+        &data("table1.toml"),
+        None,
+        std::path::Path::new("fra-213-class-5"),
+    );
+    assert!(code == 0 || code == 1);
+    let warp = &rules["warp"];
+    assert_eq!(warp["result"], "pass");
+    let inches = warp["worst"]["value"].as_f64().unwrap();
+    assert!((inches * 0.0254 - 0.0381).abs() < 1e-9, "{inches}");
+    for id in [
+        "profile_deviation",
+        "cross_level_deviation_tangent",
+        "alignment_deviation_tangent_62ft",
+        "alignment_deviation_curve_31ft",
+        "alignment_deviation_curve_62ft",
+    ] {
+        assert_eq!(rules[id]["skip_kind"], "needs_irregularities", "{id}");
+    }
+    let _ = dir;
+}
+
+#[test]
+fn a_surface_rule_without_its_window_or_with_on_elsewhere_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let track = straight(dir.path(), 100.0);
+    for (rule, expected) in [
+        (("w", "warp", 10.0, ""), "a warp rule needs `window`"),
+        (
+            ("c", "cant", 10.0, "on = \"tangent\""),
+            "`on` belongs to warp, twist, deviation",
+        ),
+    ] {
+        let profile = surface_profile(dir.path(), &[rule]);
+        trackprep()
+            .args([
+                "check",
+                track.to_str().unwrap(),
+                "--speed",
+                "100",
+                "--profile",
+                profile.to_str().unwrap(),
+            ])
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains(expected));
+    }
+}
