@@ -125,6 +125,36 @@ impl Canting {
     }
 }
 
+impl Canting {
+    /// The point at lateral offset `y` (+ left, with its derivatives along
+    /// the station) on the track surface at `station`, where the centreline
+    /// is at `r` with frame `frame`: the track centre plus y·n_t, and with
+    /// irregularities the rails' displacements interpolated linearly across
+    /// the surface between the rails, (1/2 + y/B)·left + (1/2 − y/B)·right,
+    /// lateral along n_t and vertical along b_t (a rigid cross-section between
+    /// the rails; at y = ±B/2 it is the rail).
+    pub fn surface_point(
+        &self,
+        r: Vector3<f64>,
+        frame: &FrameJet,
+        side: Limit,
+        y: Jet,
+        station: f64,
+    ) -> OffsetPoint {
+        let lift = self.lift(frame.phi, side);
+        let Some(irr) = &self.irregularities else {
+            return offset_point(r, frame, lift, y);
+        };
+        let to_left = Jet::constant(0.5) + y * (1.0 / self.base);
+        let to_right = Jet::constant(1.0) - to_left;
+        let (lateral_l, vertical_l) = irr.jets(true, station);
+        let (lateral_r, vertical_r) = irr.jets(false, station);
+        let lateral = to_left * lateral_l + to_right * lateral_r;
+        let vertical = to_left * vertical_l + to_right * vertical_r;
+        along_normal(offset_point(r, frame, lift, y + lateral), frame, vertical)
+    }
+}
+
 /// `p` moved by `v` along the track plane's normal b_t = t × n_t, its
 /// derivatives and so its tangent and curvature with it.
 fn along_normal(p: OffsetPoint, frame: &FrameJet, v: Jet) -> OffsetPoint {

@@ -273,7 +273,11 @@ fn build<'py>(
             None => Layout::default(),
         };
         let measured = match (irregularities, irregularities_text) {
-            (_, Some(text)) => Some(parse(Path::new("irregularities DataFrame"), &text, &layout)?),
+            (_, Some(text)) => Some(parse(
+                Path::new("irregularities DataFrame"),
+                &text,
+                &layout,
+            )?),
             (Some(path), None) => Some(read(&path, &layout)?),
             (None, None) => None,
         };

@@ -334,14 +334,14 @@ fn point(seg: &Segment, t: f64, v: f64) -> Point {
 fn is_along_track(q: Quantity) -> bool {
     !q.is_surface()
         && !matches!(
-        q,
-        Quantity::CantDeficiencyChange
-            | Quantity::TransitionLength
-            | Quantity::FrenetBankJump
-            | Quantity::TorsionJump
-            | Quantity::BalanceSpeed
-            | Quantity::RailKink
-    )
+            q,
+            Quantity::CantDeficiencyChange
+                | Quantity::TransitionLength
+                | Quantity::FrenetBankJump
+                | Quantity::TorsionJump
+                | Quantity::BalanceSpeed
+                | Quantity::RailKink
+        )
 }
 
 /// Whether `rule` applies where the line speed is `v`: a cant excess rule's

@@ -604,12 +604,10 @@ pub fn parse(path: &Path, text: &str) -> Result<Profile, Error> {
                     r.quantity.name()
                 )))
             }
-            _ => {
-                return Err(bad(
-                    "`window` belongs to runoff, warp, twist, deviation and standard-deviation rules"
-                        .into(),
-                ))
-            }
+            _ => return Err(bad(
+                "`window` belongs to runoff, warp, twist, deviation and standard-deviation rules"
+                    .into(),
+            )),
         };
         if r.on.is_some() && !r.quantity.is_surface() {
             return Err(bad(

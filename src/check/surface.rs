@@ -146,10 +146,7 @@ struct Runs {
 
 impl Runs {
     fn new(reach: Option<f64>) -> Self {
-        Runs {
-            reach,
-            open: None,
-        }
+        Runs { reach, open: None }
     }
 
     fn sample(&mut self, x: f64, v: f64, bad: bool, tracker: &mut Tracker) {
@@ -267,8 +264,12 @@ mod tests {
         let got = window_ranges(&xs, &c, 3.0);
         let brute: Vec<f64> = (0..10)
             .map(|i| {
-                let w: Vec<f64> = (i..10).filter(|&j| xs[j] < xs[i] + 3.0).map(|j| c[j]).collect();
-                w.iter().cloned().fold(f64::MIN, f64::max) - w.iter().cloned().fold(f64::MAX, f64::min)
+                let w: Vec<f64> = (i..10)
+                    .filter(|&j| xs[j] < xs[i] + 3.0)
+                    .map(|j| c[j])
+                    .collect();
+                w.iter().cloned().fold(f64::MIN, f64::max)
+                    - w.iter().cloned().fold(f64::MAX, f64::min)
             })
             .collect();
         assert_eq!(got, brute);

@@ -160,7 +160,12 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, crate::Error> {
         args.irregularities_layout.as_deref(),
         &track,
     )?;
-    let outcome = check_with(&track, &profile, &options, measured.as_ref().map(|m| &m.series));
+    let outcome = check_with(
+        &track,
+        &profile,
+        &options,
+        measured.as_ref().map(|m| &m.series),
+    );
     if let (Some(plot), Some(format)) = (&args.plot, format) {
         let bytes = crate::check::plot::render(
             &track,

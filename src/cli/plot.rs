@@ -196,7 +196,11 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
         let omega = |lambda: f64| std::f64::consts::TAU / lambda;
         let band = (omega(300.0_f64.min(length)), omega(1.0_f64.max(2.0 * h)));
         for &format in &formats {
-            let path = dir.join(format!("{}.irregularities.{}", data.name, format.extension()));
+            let path = dir.join(format!(
+                "{}.irregularities.{}",
+                data.name,
+                format.extension()
+            ));
             let bytes = crate::irregularities::plot::render(
                 &series,
                 spectrum.as_ref(),

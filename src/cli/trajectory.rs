@@ -48,6 +48,14 @@ pub struct TrajectoryArgs {
     /// Also draw the offset, curvatures, bank angles and accelerations along the track, as an SVG or PNG file.
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
+    /// Irregularities of the track surface the point moves on (a series by station, as
+    /// `quality --irregularities` reads it): the rails' displacements interpolated across
+    /// the surface at the point's offset.
+    #[arg(long, value_name = "FILE.csv")]
+    pub irregularities: Option<PathBuf>,
+    /// The layout of the irregularities file (a TOML file, as for `quality`).
+    #[arg(long, value_name = "FILE.toml", requires = "irregularities")]
+    pub irregularities_layout: Option<PathBuf>,
     /// Track settings (spacing, cant base, gravity, …).
     #[command(flatten)]
     pub settings: SettingsArgs,
@@ -71,11 +79,27 @@ pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, crate::Error> {
     )?;
     let track = input.track();
     let speed = args.speed.m_per_s();
+    let measured = super::quality::read_series(
+        args.irregularities.as_deref(),
+        args.irregularities_layout.as_deref(),
+        &track,
+    )?;
     let trajectory = Trajectory::new(&track, input.settings.spacing, &offset, speed)?;
+    let trajectory = match &measured {
+        Some(m) => trajectory.with_irregularities(&m.series),
+        None => trajectory,
+    };
     let dir = crate::build::output_dir(&args.input, args.out.as_deref());
     let lock = OutputLock::acquire(&dir)?;
     let mut reads = crate::build::input_files(&input);
-    if let Some(path) = &args.offset_file {
+    for path in [
+        &args.offset_file,
+        &args.irregularities,
+        &args.irregularities_layout,
+    ]
+    .into_iter()
+    .flatten()
+    {
         reads.add(path);
     }
     let mut set = OutputSet::new(&lock, &reads);

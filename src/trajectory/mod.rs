@@ -19,7 +19,7 @@
 //! normal accelerations a vehicle at the point feels, set beside the usual
 //! estimate V²·C_H − g·e/B. D and its derivatives come from the track
 //! frame's angles and their exact derivatives ([`Segment::frame_jet`],
-//! [`offset_point`]); see docs/trajectory.md for the paper's case in numbers.
+//! [`offset_point`](crate::geometry::offset::offset_point)); see docs/trajectory.md for the paper's case in numbers.
 
 pub mod offset;
 pub mod plot;
@@ -29,7 +29,6 @@ pub use offset::{Offset, Spline};
 
 use crate::error::{ArgumentError, Error};
 use crate::geometry::jet::split;
-use crate::geometry::offset::offset_point;
 use crate::geometry::quadrature::gauss_legendre;
 use crate::geometry::quantities::{phi_frenet, Angle};
 use crate::geometry::{Segment, Track};
@@ -59,6 +58,8 @@ use nalgebra::Vector3;
 pub struct Trajectory<'a> {
     mesh: Mesh<'a>,
     offset: &'a Offset,
+    /// The track's canting, with the irregularities of the surface if any.
+    canting: crate::rails::Canting,
     /// V = dS/dt [m/s].
     speed: f64,
     /// The track's first station S0.
@@ -88,9 +89,18 @@ impl<'a> Trajectory<'a> {
         Ok(Trajectory {
             mesh,
             offset,
+            canting: crate::rails::Canting::of(track),
             speed,
             start: first,
         })
+    }
+
+    /// The same trajectory on the track surface carrying `series` (SPEC 8):
+    /// the rails' irregularities, interpolated across the surface at the
+    /// point's offset ([`crate::rails::Canting::surface_point`]).
+    pub fn with_irregularities(mut self, series: &crate::irregularities::Series) -> Self {
+        self.canting = crate::rails::Canting::with_irregularities(self.mesh.track(), series);
+        self
     }
 
     /// Number of rows (the mesh's nodes).
@@ -139,8 +149,13 @@ impl<'a> Trajectory<'a> {
         } else {
             crate::geometry::Limit::Right
         };
-        let lift = crate::rails::Canting::of(track).lift(frame.phi, side);
-        let p = offset_point(Vector3::from(node.position), &frame, lift, y);
+        let p = self.canting.surface_point(
+            Vector3::from(node.position),
+            &frame,
+            side,
+            y,
+            node.state.station,
+        );
         let kappa_d = p.kappa();
         let n_d = (kappa_d > 0.0).then(|| (p.curvature / kappa_d).into());
         let theta_d = Angle::new(p.theta());
@@ -199,10 +214,18 @@ impl<'a> Trajectory<'a> {
     /// segments) per quadrature point.
     fn beta(&self, seg: &Segment, t: f64) -> f64 {
         let frame = seg.frame_jet(t, 0.0);
-        let y = self.offset.jet(seg.station_at(t), self.start);
-        let lift = crate::rails::Canting::of(self.mesh.track())
-            .lift(frame.phi, crate::geometry::Limit::Right);
-        offset_point(Vector3::zeros(), &frame, lift, y).d_u.norm()
+        let station = seg.station_at(t);
+        let y = self.offset.jet(station, self.start);
+        self.canting
+            .surface_point(
+                Vector3::zeros(),
+                &frame,
+                crate::geometry::Limit::Right,
+                y,
+                station,
+            )
+            .d_u
+            .norm()
     }
 }
 

@@ -612,7 +612,12 @@ fn check_bounds_twist_sd_and_mid_chord_deviations_with_their_closed_forms() {
             ("profile", "profile_deviation", 1.9, "window = 18.8976"),
             ("sd_d1", "sd_lateral_d1", 1.5, ""),
             ("alignment", "alignment_deviation", 1.0, "window = 18.8976"),
-            ("cross_level", "cross_level_deviation", 1e9, "on = \"curve\""),
+            (
+                "cross_level",
+                "cross_level_deviation",
+                1e9,
+                "on = \"curve\"",
+            ),
         ],
     );
     let (code, rules) = check_json(&track, Some(&series), &profile);
@@ -621,13 +626,29 @@ fn check_bounds_twist_sd_and_mid_chord_deviations_with_their_closed_forms() {
     assert!((worst("twist") - 3.0).abs() < 1e-6, "{}", worst("twist"));
     assert_eq!(rules["twist"]["result"], "FAIL");
     // 3 mm/m over the samples less than 18.8976 m apart (18.75 m at 0.25 m).
-    assert!((worst("warp") - 3.0 * 18.75).abs() < 1e-6, "{}", worst("warp"));
-    assert!((worst("profile") / 2.0 - 1.0).abs() < 1e-3, "{}", worst("profile"));
+    assert!(
+        (worst("warp") - 3.0 * 18.75).abs() < 1e-6,
+        "{}",
+        worst("warp")
+    );
+    assert!(
+        (worst("profile") / 2.0 - 1.0).abs() < 1e-3,
+        "{}",
+        worst("profile")
+    );
     assert_eq!(rules["profile"]["result"], "FAIL");
-    assert!((worst("sd_d1") / 1.414_213_56 - 1.0).abs() < 0.01, "{}", worst("sd_d1"));
+    assert!(
+        (worst("sd_d1") / 1.414_213_56 - 1.0).abs() < 0.01,
+        "{}",
+        worst("sd_d1")
+    );
     assert_eq!(rules["sd_d1"]["result"], "pass");
     let chord = 2.0 * (1.0 - (std::f64::consts::PI * c / 10.0).cos());
-    assert!((worst("alignment") / chord - 1.0).abs() < 0.05, "{} {chord}", worst("alignment"));
+    assert!(
+        (worst("alignment") / chord - 1.0).abs() < 0.05,
+        "{} {chord}",
+        worst("alignment")
+    );
     // A straight track has no curve for a rule `on = "curve"`.
     assert_eq!(rules["cross_level"]["skipped"], "no curved track");
 }
@@ -683,4 +704,122 @@ fn a_surface_rule_without_its_window_or_with_on_elsewhere_is_refused() {
             .code(2)
             .stderr(predicates::str::contains(expected));
     }
+}
+
+#[test]
+fn a_trajectory_on_the_left_rail_of_an_irregular_track_is_that_rail() {
+    // y = B/2 all along: the point runs on the left rail, so with the same
+    // irregularities it traces the rail `build --rails` writes, node for node.
+    let dir = tempfile::tempdir().unwrap();
+    let line = data("irregularities/line.toml");
+    let out = dir.path();
+    trackprep()
+        .arg("irregularities")
+        .arg(&line)
+        .args(["--spectrum", "fra:4", "--seed", "5", "-q", "--out"])
+        .arg(out)
+        .assert()
+        .success();
+    let series = out.join("line.irregularities.csv");
+    trackprep()
+        .arg("build")
+        .arg(&line)
+        .args(["--rails", "-q", "--irregularities"])
+        .arg(&series)
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .success();
+    let on_rail = write(out, "rail.csv", "station,offset\n0,0.75\n400,0.75\n");
+    for (sub, irregular) in [("design", false), ("irregular", true)] {
+        let mut cmd = trackprep();
+        cmd.arg("trajectory")
+            .arg(&line)
+            .arg("--offset-file")
+            .arg(&on_rail)
+            .args(["--speed", "80", "-q", "--out"])
+            .arg(out.join(sub));
+        if irregular {
+            cmd.arg("--irregularities").arg(&series);
+        }
+        cmd.assert().success();
+    }
+    let rails = table(&out.join("line.rails.csv"));
+    let irregular = table(&out.join("irregular/line.trajectory.csv"));
+    let design = table(&out.join("design/line.trajectory.csv"));
+    let mut moved: f64 = 0.0;
+    for (axis, name) in [("x", "left_x"), ("y", "left_y"), ("z", "left_z")] {
+        let (rail, traj, plain) = (
+            column(&rails, name),
+            column(&irregular, axis),
+            column(&design, axis),
+        );
+        assert_eq!(rail.len(), traj.len());
+        for ((r, t), p) in rail.iter().zip(&traj).zip(&plain) {
+            assert!(
+                (r.unwrap() - t.unwrap()).abs() < 1e-9,
+                "{axis}: {r:?} {t:?}"
+            );
+            moved = moved.max((t.unwrap() - p.unwrap()).abs());
+        }
+    }
+    // The irregularities move the point by millimetres, as they move the rail.
+    assert!(moved > 1e-3 && moved < 0.2, "{moved}");
+}
+
+#[test]
+fn plot_draws_the_irregular_rails_and_the_periodograms() {
+    let dir = tempfile::tempdir().unwrap();
+    let line = data("irregularities/line.toml");
+    let out = dir.path();
+    trackprep()
+        .arg("irregularities")
+        .arg(&line)
+        .args(["--spectrum", "german:low", "--seed", "2", "-q", "--out"])
+        .arg(out)
+        .assert()
+        .success();
+    let series = out.join("line.irregularities.csv");
+    for (sub, with) in [("design", false), ("irregular", true)] {
+        let mut cmd = trackprep();
+        cmd.arg("plot")
+            .arg(&line)
+            .args(["--only", "rails", "--format", "svg", "-q", "--out"])
+            .arg(out.join(sub));
+        if with {
+            cmd.arg("--irregularities")
+                .arg(&series)
+                .args(["--spectrum", "german:low"]);
+        }
+        cmd.assert().success();
+    }
+    let svg = |p: &str| std::fs::read_to_string(out.join(p)).unwrap();
+    assert_ne!(
+        svg("design/line.rails.svg"),
+        svg("irregular/line.rails.svg")
+    );
+    let figure = svg("irregular/line.irregularities.svg");
+    assert!(
+        figure.contains("german:low"),
+        "the title names the spectrum"
+    );
+    assert!(!out.join("design/line.irregularities.svg").exists());
+    // A node file has no rails to carry them.
+    trackprep()
+        .arg("build")
+        .arg(&line)
+        .args(["-q", "--out"])
+        .arg(out)
+        .assert()
+        .success();
+    trackprep()
+        .arg("plot")
+        .arg(out.join("line.nodes.csv"))
+        .arg("--irregularities")
+        .arg(&series)
+        .args(["--out"])
+        .arg(out.join("nodes"))
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--irregularities"));
 }
