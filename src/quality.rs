@@ -22,6 +22,8 @@
 //! chord's middle from the rail at s, + toward the left (so a left-hand
 //! curve of rail radius ρ gives ρ − √(ρ² − (C/2)²) > 0).
 
+pub mod stream;
+
 use crate::columns::irregularities::{Irr, WaveBand, VERSINE_CHORDS};
 use crate::geometry::{Limit, Track};
 use crate::irregularities::Series;
@@ -350,8 +352,12 @@ pub struct VersineRow {
 /// The versines at every station of [`stations`], in parallel runs of
 /// stations, each station's chords starting from the last one's.
 pub fn versines(track: &Track, series: Option<&Series>, spacing: f64) -> Vec<VersineRow> {
+    versines_at(track, series, &stations(track, series, spacing))
+}
+
+/// The versines at `grid`'s stations (as [`versines`]).
+pub fn versines_at(track: &Track, series: Option<&Series>, grid: &[f64]) -> Vec<VersineRow> {
     let canting = Canting::of(track);
-    let grid = stations(track, series, spacing);
     grid.par_chunks(2048)
         .flat_map_iter(|chunk| {
             let mut guesses = [0, 1, 2, 3].map(|i| VERSINE_CHORDS[i / 2] / 2.0);
@@ -416,9 +422,21 @@ pub fn write_quality(rows: &[QualityRow], w: &mut dyn std::io::Write) -> std::io
 
 /// Writes `<stem>.versines.csv`.
 pub fn write_versines(rows: &[VersineRow], w: &mut dyn std::io::Write) -> std::io::Result<()> {
-    use crate::number::push_f64;
+    write_versines_header(w)?;
+    write_versine_rows(rows, w)
+}
+
+/// Writes the header line of `<stem>.versines.csv`.
+pub fn write_versines_header(w: &mut dyn std::io::Write) -> std::io::Result<()> {
     let mut out = crate::columns::irregularities::versine_header().into_bytes();
     out.push(b'\n');
+    w.write_all(&out)
+}
+
+/// Writes rows of `<stem>.versines.csv` (after its header).
+pub fn write_versine_rows(rows: &[VersineRow], w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    use crate::number::push_f64;
+    let mut out = Vec::with_capacity(1 << 20);
     for r in rows {
         push_f64(&mut out, r.station);
         for v in r.values {

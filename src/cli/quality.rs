@@ -71,7 +71,10 @@ pub(crate) fn read_series(
 /// Runs `trackprep quality`.
 pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
     use crate::columns::irregularities::{Irr, WaveBand};
-    use crate::quality::{quality, versines, write_quality, write_versines, Options};
+    use crate::irregularities::measured::Layout;
+    use crate::quality::{
+        quality, versines, write_quality, write_versine_rows, write_versines_header, Options,
+    };
     let format = super::plot_format(args.plot.as_deref())?;
     let input = crate::input::read_track_named(
         &args.input,
@@ -79,23 +82,30 @@ pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
         args.alignment.as_deref(),
     )?;
     let track = input.track();
-    let measured = read_series(
-        args.irregularities.as_deref(),
-        args.irregularities_layout.as_deref(),
-        &track,
-    )?;
-    let series = measured.as_ref().map(|m| &m.series);
     let options = Options {
         section: args.section,
         twist_base: args.twist_base,
         spacing: input.settings.spacing,
     };
-    let rows = quality(&track, series, &options);
-    let vers = versines(&track, series, options.spacing);
+    // A measured series is read a part at a time, twice: checked whole
+    // first, then processed block by block (quality::stream).
+    let layout = match &args.irregularities_layout {
+        Some(l) => Layout::load(l)?,
+        None => Layout::default(),
+    };
+    let scan = match &args.irregularities {
+        Some(path) => {
+            let scan = crate::quality::stream::scan(path, &layout)?;
+            let (start, end) = track.stations();
+            scan.check_covers(start, end)?;
+            Some(scan)
+        }
+        None => None,
+    };
     let dir = crate::build::output_dir(&args.input, args.out.as_deref());
     let q_path = dir.join(format!("{}.quality.csv", input.name));
     let v_path = dir.join(format!("{}.versines.csv", input.name));
-    {
+    let rows = {
         use crate::format::{Inputs, OutputLock, OutputSet};
         let lock = OutputLock::acquire(&dir)?;
         let mut reads = vec![args.input.as_path(), input.points_path.as_path()];
@@ -103,14 +113,30 @@ pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
         reads.extend(args.irregularities_layout.as_deref());
         let inputs = Inputs::of(reads);
         let mut set = OutputSet::new(&lock, &inputs);
+        let rows = set.stage(&v_path, |w| {
+            let io = |e| crate::Error::io(&v_path, e);
+            write_versines_header(w).map_err(io)?;
+            match (&args.irregularities, &scan) {
+                (Some(path), Some(scan)) => crate::quality::stream::quality(
+                    &track,
+                    path,
+                    &layout,
+                    scan,
+                    &options,
+                    &mut |rows| write_versine_rows(rows, w).map_err(io),
+                ),
+                _ => {
+                    write_versine_rows(&versines(&track, None, options.spacing), w).map_err(io)?;
+                    Ok(quality(&track, None, &options))
+                }
+            }
+        })?;
         set.stage(&q_path, |w| {
             write_quality(&rows, w).map_err(|e| crate::Error::io(&q_path, e))
         })?;
-        set.stage(&v_path, |w| {
-            write_versines(&vers, w).map_err(|e| crate::Error::io(&v_path, e))
-        })?;
         set.commit()?;
-    }
+        rows
+    };
     if let (Some(plot), Some(format)) = (&args.plot, format) {
         let bytes = crate::quality::plot::render(
             &rows,
@@ -134,10 +160,10 @@ pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
         rows.len(),
         if rows.len() == 1 { "" } else { "s" },
         f(args.section),
-        match &measured {
+        match &scan {
             Some(m) => format!(
                 "{} samples from {}",
-                m.series.len(),
+                m.samples,
                 crate::input::file::display_name(&m.path)
             ),
             None => "no irregularities (the design alone)".to_string(),
@@ -145,7 +171,7 @@ pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
         q_path.display(),
         v_path.display()
     );
-    if series.is_some() {
+    if scan.is_some() {
         text.push_str("largest sd [mm]:");
         for (c, ch) in Irr::RAILS.iter().enumerate() {
             let parts: Vec<String> = WaveBand::ALL

@@ -176,6 +176,105 @@ pub fn read_csv_text(path: &Path) -> Result<String, Error> {
     Ok(text)
 }
 
+/// A line-oriented input file read as text a chunk of whole lines at a
+/// time, with the checks of [`read_csv_text`] (UTF-8, no UTF-16, no line
+/// longer than [`MAX_LINE_BYTES`]) but no limit on the file's size: for
+/// series far longer than [`MAX_INPUT_BYTES`].
+pub struct TextChunks {
+    path: std::path::PathBuf,
+    file: io::BufReader<File>,
+    /// Bytes per chunk, about.
+    size: usize,
+    /// The file's line the next chunk starts at.
+    line: u64,
+    /// The bytes after the last chunk's last newline.
+    rest: Vec<u8>,
+    done: bool,
+}
+
+impl TextChunks {
+    /// The chunks of the file at `path`, of about `size` bytes each.
+    pub fn open(path: &Path, size: usize) -> Result<TextChunks, Error> {
+        Ok(TextChunks {
+            path: path.to_path_buf(),
+            file: io::BufReader::with_capacity(1 << 20, open_input(path)?),
+            size,
+            line: 1,
+            rest: Vec::new(),
+            done: false,
+        })
+    }
+
+    /// The next chunk: its first line's number and its text (whole lines),
+    /// or `None` at the end of the file.
+    pub fn next_chunk(&mut self) -> Result<Option<(u64, String)>, Error> {
+        if self.done {
+            return Ok(None);
+        }
+        let mut bytes = std::mem::take(&mut self.rest);
+        let mut buf = vec![0u8; self.size.max(1)];
+        loop {
+            let n = self
+                .file
+                .read(&mut buf)
+                .map_err(|e| Error::io(&self.path, e))?;
+            bytes.extend_from_slice(&buf[..n]);
+            if n == 0 {
+                self.done = true;
+                break;
+            }
+            if bytes.len() >= self.size && bytes.contains(&b'\n') {
+                break;
+            }
+        }
+        if self.line == 1 {
+            if let Some((encoding, how)) = wide_encoding(&bytes) {
+                return Err(InputError::new(
+                    &self.path,
+                    1,
+                    1,
+                    format!(
+                        "is {encoding} text ({how}): expected {} in UTF-8 (save the file as UTF-8)",
+                        expected_text(&self.path)
+                    ),
+                )
+                .into());
+            }
+        }
+        if !self.done {
+            let cut = bytes.iter().rposition(|&b| b == b'\n').expect("checked") + 1;
+            self.rest = bytes.split_off(cut);
+        }
+        if bytes.is_empty() {
+            return Ok(None);
+        }
+        let first = self.line;
+        for (k, piece) in bytes.split(|&b| b == b'\n').enumerate() {
+            if piece.len() > MAX_LINE_BYTES {
+                return Err(long_line(&self.path, first + k as u64));
+            }
+        }
+        self.line += bytes.iter().filter(|&&b| b == b'\n').count() as u64;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let offset = e.utf8_error().valid_up_to();
+            let bytes = e.into_bytes();
+            let text = String::from_utf8_lossy(&bytes[..offset]).into_owned();
+            let (line, column) = super::line_column(&text, offset);
+            Error::from(InputError::new(
+                &self.path,
+                first + line - 1,
+                column,
+                format!(
+                    "not UTF-8 text (byte 0x{:02X}): expected {} in UTF-8 (save the file as UTF-8)",
+                    bytes[offset],
+                    expected_text(&self.path)
+                ),
+            ))
+        })?;
+        Ok(Some((first, text)))
+    }
+}
+
 fn read_text_once(path: &Path) -> Result<String, Error> {
     let mut bytes = Vec::new();
     let mut file = open_capped(path)?;

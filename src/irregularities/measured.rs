@@ -233,6 +233,19 @@ pub fn read(path: &Path, layout: &Layout) -> Result<Measured, Error> {
 
 /// [`read`] of `text` read from `path`.
 pub fn parse(path: &Path, text: &str, layout: &Layout) -> Result<Measured, Error> {
+    parse_part(path, text, layout, 0, true)
+}
+
+/// [`parse`] of a part of a file: `text` is the header line and then some
+/// of the file's lines, the first of which is line `shift` + 2 of the file;
+/// without `whole`, a part may hold fewer than two samples.
+fn parse_part(
+    path: &Path,
+    text: &str,
+    layout: &Layout,
+    shift: u64,
+    whole: bool,
+) -> Result<Measured, Error> {
     let header_text = text
         .lines()
         .map(str::trim)
@@ -341,7 +354,7 @@ pub fn parse(path: &Path, text: &str, layout: &Layout) -> Result<Measured, Error
         if record.len() == 1 && record[0].is_empty() {
             continue;
         }
-        let line = lines.line_of(&record);
+        let line = lines.line_of(&record) + shift;
         if record.len() != width {
             return Err(InputError::new(
                 path,
@@ -410,7 +423,7 @@ pub fn parse(path: &Path, text: &str, layout: &Layout) -> Result<Measured, Error
         }
     }
     let col = station_field as u64 + 1;
-    if station.len() < 2 {
+    if station.len() < 2 && whole {
         return Err(InputError::new(
             path,
             row_lines.first().copied().unwrap_or(header_line),
@@ -447,13 +460,107 @@ pub fn parse(path: &Path, text: &str, layout: &Layout) -> Result<Measured, Error
             .into());
         }
     }
-    let lines = (row_lines[0], row_lines[row_lines.len() - 1]);
+    let lines = match row_lines.len() {
+        0 => (header_line, header_line),
+        n => (row_lines[0], row_lines[n - 1]),
+    };
     Ok(Measured {
         path: path.to_path_buf(),
         series: Series::from_rails(station, rails),
         lines,
         station_column: col,
     })
+}
+
+/// A measured file read a part at a time, so that a long series (a
+/// recording car's run of thousands of kilometres) needs memory for one
+/// part only: each part is a [`Measured`] of some consecutive samples, in
+/// the track's order. A file whose layout reverses the direction of
+/// running is read whole, as one part (its first sample is its last line).
+pub struct Parts<'a> {
+    path: &'a Path,
+    layout: &'a Layout,
+    source: PartSource,
+    /// The file's header line, which every later part is parsed under.
+    header: String,
+    /// The last sample so far: its station and line.
+    last: Option<(f64, u64)>,
+}
+
+enum PartSource {
+    Whole(Option<Measured>),
+    Chunks(crate::input::file::TextChunks),
+}
+
+/// Bytes of text per part.
+const PART_BYTES: usize = 8 << 20;
+
+impl<'a> Parts<'a> {
+    /// The parts of the file at `path` read with `layout`.
+    pub fn open(path: &'a Path, layout: &'a Layout) -> Result<Parts<'a>, Error> {
+        Parts::open_sized(path, layout, PART_BYTES)
+    }
+
+    /// [`Parts::open`] with parts of about `bytes` of text.
+    fn open_sized(path: &'a Path, layout: &'a Layout, bytes: usize) -> Result<Parts<'a>, Error> {
+        let source = match layout.reverse || crate::error::is_stdin(path) {
+            true => PartSource::Whole(Some(read(path, layout)?)),
+            false => PartSource::Chunks(crate::input::file::TextChunks::open(path, bytes)?),
+        };
+        Ok(Parts {
+            path,
+            layout,
+            source,
+            header: String::new(),
+            last: None,
+        })
+    }
+
+    /// The next part, or `None` after the last.
+    pub fn next_part(&mut self) -> Result<Option<Measured>, Error> {
+        let chunks = match &mut self.source {
+            PartSource::Whole(whole) => return Ok(whole.take()),
+            PartSource::Chunks(chunks) => chunks,
+        };
+        let Some((first_line, text)) = chunks.next_chunk()? else {
+            if self.last.is_none() {
+                // No sample at all: the whole file's own message.
+                return Err(parse(self.path, &self.header, self.layout).unwrap_err());
+            }
+            return Ok(None);
+        };
+        let part = if first_line == 1 {
+            self.header = text
+                .lines()
+                .map(str::trim)
+                .find(|l| !l.is_empty() && !l.starts_with('#'))
+                .unwrap_or("")
+                .to_string();
+            parse_part(self.path, &text, self.layout, 0, false)?
+        } else {
+            let text = format!("{}\n{text}", self.header);
+            parse_part(self.path, &text, self.layout, first_line - 2, false)?
+        };
+        if let (Some((before, line)), Some(&first)) = (self.last, part.series.station.first()) {
+            if first <= before {
+                return Err(InputError::new(
+                    self.path,
+                    part.lines.0,
+                    part.station_column,
+                    format!(
+                        "station {} m does not increase from the station {} m of line {line}: expected the stations to increase strictly",
+                        crate::number::format_f64(first),
+                        crate::number::format_f64(before),
+                    ),
+                )
+                .into());
+            }
+        }
+        if let Some(&last) = part.series.station.last() {
+            self.last = Some((last, part.lines.1));
+        }
+        Ok(Some(part))
+    }
 }
 
 impl Measured {
@@ -582,5 +689,58 @@ mod tests {
             e.contains("[columns]: expected the vertical channels"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn parts_of_a_file_are_its_whole_read_and_name_the_lines_a_whole_read_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut text =
+            String::from("# a recording car's run\nstation,vertical,alignment,cross_level,gauge\n");
+        for i in 0..1000 {
+            if i % 97 == 0 {
+                text.push_str("# a comment between samples\n\n");
+            }
+            text.push_str(&format!(
+                "{},{},{},{},{}\n",
+                i as f64 * 0.25,
+                i,
+                -i,
+                2 * i,
+                3
+            ));
+        }
+        let path = dir.path().join("run.csv");
+        std::fs::write(&path, &text).unwrap();
+        let layout = Layout::default();
+        let whole = read(&path, &layout).unwrap();
+        let mut parts = Parts::open_sized(&path, &layout, 1000).unwrap();
+        let (mut station, mut lines, mut count) = (Vec::new(), Vec::new(), 0);
+        while let Some(p) = parts.next_part().unwrap() {
+            station.extend_from_slice(&p.series.station);
+            lines.push(p.lines);
+            assert_eq!(p.station_column, whole.station_column);
+            count += 1;
+        }
+        assert!(count > 10, "{count} parts");
+        assert_eq!(station, whole.series.station);
+        assert_eq!((lines[0].0, lines[lines.len() - 1].1), whole.lines);
+        // A bad sample deep in the file: the line a whole read names.
+        for bad in ["900,1,2,3,4\n", "10,x,2,3,4\n"] {
+            let mut broken = text.clone();
+            let at = broken.match_indices('\n').nth(700).unwrap().0 + 1;
+            broken.insert_str(at, bad);
+            std::fs::write(&path, &broken).unwrap();
+            let expected = read(&path, &layout).unwrap_err().to_string();
+            let mut parts = Parts::open_sized(&path, &layout, 1000).unwrap();
+            let got = loop {
+                match parts.next_part() {
+                    Ok(Some(_)) => continue,
+                    Ok(None) => panic!("no error for {bad}"),
+                    Err(e) => break e.to_string(),
+                }
+            };
+            let prefix = |e: &str| e.split(": ").take(2).collect::<Vec<_>>().join(": ");
+            assert_eq!(prefix(&got), prefix(&expected), "{got} / {expected}");
+        }
     }
 }

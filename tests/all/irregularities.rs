@@ -638,7 +638,7 @@ fn check_bounds_twist_sd_and_mid_chord_deviations_with_their_closed_forms() {
     );
     assert_eq!(rules["profile"]["result"], "FAIL");
     assert!(
-        (worst("sd_d1") / 1.414_213_56 - 1.0).abs() < 0.01,
+        (worst("sd_d1") / std::f64::consts::SQRT_2 - 1.0).abs() < 0.01,
         "{}",
         worst("sd_d1")
     );
