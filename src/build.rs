@@ -114,6 +114,7 @@ pub struct Build<'p> {
     output: OutputOptions,
     progress: &'p (dyn Fn(Progress) + Sync),
     irregularities: Option<std::sync::Arc<crate::irregularities::measured::Measured>>,
+    strict: Option<(f64, f64)>,
 }
 
 /// What a [`Build`] builds.
@@ -162,6 +163,7 @@ impl Build<'static> {
             output: OutputOptions::default(),
             progress: &|_| {},
             irregularities: None,
+            strict: None,
         }
     }
 }
@@ -223,6 +225,7 @@ impl<'p> Build<'p> {
             output: self.output,
             progress,
             irregularities: self.irregularities,
+            strict: self.strict,
         }
     }
 
@@ -233,6 +236,14 @@ impl<'p> Build<'p> {
         measured: Option<crate::irregularities::measured::Measured>,
     ) -> Self {
         self.irregularities = measured.map(std::sync::Arc::new);
+        self
+    }
+
+    /// Refuse an alignment file where a segment's stated start lies more
+    /// than `distance` [m] or `angle` [rad] from the end of the segment before
+    /// it (the closure warnings made errors; `None`: warn only).
+    pub fn strict(mut self, limits: Option<(f64, f64)>) -> Self {
+        self.strict = limits;
         self
     }
 
@@ -249,6 +260,9 @@ impl<'p> Build<'p> {
             } => crate::input::read_tracks(&path, &overrides, alignment.as_deref())?,
             Tracks::Read(inputs) => (inputs, Vec::new()),
         };
+        if let Some(limits) = self.strict {
+            crate::input::closure::refuse_misfits(&inputs, &alignments, limits)?;
+        }
         let Some(first) = inputs.first() else {
             return Ok(Built {
                 outcomes: Vec::new(),
@@ -316,7 +330,8 @@ impl<'p> Build<'p> {
 /// The joints report of `input`'s track, with the closures of an alignment file.
 fn joint_rows(track: &Track, input: &TrackInput) -> Vec<JointRow> {
     let mut rows = crate::report::joint_rows(track);
-    attach_closures(&mut rows, &input.closures);
+    let stated = input.settings.placement == crate::input::Placement::Stated;
+    attach_closures(&mut rows, &input.closures, stated);
     rows
 }
 
@@ -358,10 +373,20 @@ impl BuiltColumns {
 /// Puts each closure of an alignment file on the joint at its station (both
 /// in order of station; a segment start is always a joint, unless the
 /// segment before it was left out as zero-length).
-fn attach_closures(joints: &mut [JointRow], closures: &[crate::input::closure::Closure]) {
+/// With `stated` placement a joint carries the segment misfit (what the
+/// segment before takes up, and the kink at the joint), else the track misfit.
+fn attach_closures(
+    joints: &mut [JointRow],
+    closures: &[crate::input::closure::Closure],
+    stated: bool,
+) {
     let mut k = 0;
     for c in closures {
-        let (station, misfit) = (c.station, [c.distance, c.direction]);
+        let misfit = match stated {
+            true => c.local,
+            false => [c.distance, c.direction],
+        };
+        let station = c.station;
         let tol = 1e-9 * station.abs().max(1.0);
         while joints
             .get(k)

@@ -172,6 +172,8 @@ impl<'a> Mesh<'a> {
         let mut offset = Vector3::zeros();
         let mut psi = f64::NAN;
         let mut at_t = f64::NAN;
+        // Where `base` is (stated placement's blend is added to what is integrated from it).
+        let mut base_t = 0.0;
         // The segment the running values belong to (none yet), and what it has in closed form.
         let mut at_segment = usize::MAX;
         let mut closed_heading = false;
@@ -207,14 +209,19 @@ impl<'a> Mesh<'a> {
                 seg.position_memo(t, &mut memo)
             } else if fresh {
                 base = seg.position_memo(t, &mut memo);
+                base_t = t;
                 offset = Vector3::zeros();
                 base
             } else {
                 offset += seg.displacement_memo(at_t, t, psi, &mut memo);
-                base + offset
+                match seg.blend_between(base_t, t) {
+                    None => base + offset,
+                    Some(shift) => base + offset + shift,
+                }
             };
             if j == 0 {
                 base = position;
+                base_t = 0.0;
                 offset = Vector3::zeros();
             }
             psi = psi_here;

@@ -217,7 +217,7 @@ fn joint_arrays<'py>(py: Python<'py>, built: &BuiltColumns) -> PyResult<Bound<'p
 #[pyfunction]
 #[pyo3(signature = (path=None, text=None, label="DataFrame", name="dataframe", spacing=None,
     cant_base=None, gravity=None, bank_formula=None, bank_interpolation=None,
-    stationing=None, alignment=None, cant_pivot=None))]
+    stationing=None, alignment=None, cant_pivot=None, placement=None))]
 #[allow(clippy::too_many_arguments)]
 fn build<'py>(
     py: Python<'py>,
@@ -233,6 +233,7 @@ fn build<'py>(
     stationing: Option<&str>,
     alignment: Option<String>,
     cant_pivot: Option<&str>,
+    placement: Option<&str>,
 ) -> PyResult<Bound<'py, PyList>> {
     let overrides = SettingsOverride {
         spacing,
@@ -242,6 +243,7 @@ fn build<'py>(
         bank_interpolation: choice(py, "bank_interpolation", bank_interpolation)?,
         stationing: choice(py, "stationing", stationing)?,
         cant_pivot: choice(py, "cant_pivot", cant_pivot)?,
+        placement: choice(py, "placement", placement)?,
     };
     let label = label.to_string();
     let name = name.to_string();

@@ -267,6 +267,7 @@ def build(
     stationing: Optional[str] = None,
     alignment: Optional[str] = None,
     cant_pivot: Optional[str] = None,
+    placement: Optional[str] = None,
 ) -> Build:
     """Builds a track and meshes it into nodal frames, as ``trackprep build``.
 
@@ -286,6 +287,9 @@ def build(
         cant_pivot: the line the track is canted about, ``"centreline"``,
             ``"low_rail"``, ``"high_rail"``, ``"left_rail"`` or
             ``"right_rail"`` (``--cant-pivot``; SPEC section 7).
+        placement: of an IFC or LandXML file, ``"stated"`` (the default:
+            each element from its own stated start) or ``"integrated"``
+            (one curve from the first point) (``--placement``; docs/import.md).
 
     Returns:
         A :class:`Build`; ``.nodes`` and ``.joints`` are pandas DataFrames
@@ -306,6 +310,7 @@ def build(
         stationing=stationing,
         alignment=alignment,
         cant_pivot=cant_pivot,
+        placement=placement,
     )
     text = table_csv(source)
     if text is not None:

@@ -31,6 +31,8 @@ def build(
     bank_interpolation: Optional[str] = None,
     stationing: Optional[str] = None,
     alignment: Optional[str] = None,
+    cant_pivot: Optional[str] = None,
+    placement: Optional[str] = None,
 ) -> list[tuple[TrackHandle, str, int, float, list[str], list[tuple[str, _Column]], list[tuple[str, _Column]]]]: ...
 def write(
     tracks: Sequence[TrackHandle],

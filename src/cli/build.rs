@@ -40,6 +40,9 @@ pub struct BuildArgs {
     /// Warn where an IFC or LandXML segment's start direction differs more than this from the end of the one before it [rad].
     #[arg(long, value_name = "RAD", default_value_t = 1e-6, value_parser = super::positive)]
     pub closure_angle: f64,
+    /// Refuse (exit 2, nothing written) an IFC or LandXML file whose closure warns: a segment misfit beyond --closure-tolerance or --closure-angle.
+    #[arg(long)]
+    pub strict: bool,
     /// Folder for the output files [default: the input's folder].
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -105,6 +108,10 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
         .irregularities(measured)
         .overrides(overrides)
         .alignment(args.alignment.as_deref())
+        .strict(
+            args.strict
+                .then_some((args.closure_tolerance, args.closure_angle)),
+        )
         .output(output)
         .progress(&report);
     if let Some(dir) = &args.out {
@@ -124,6 +131,7 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
                 &outcome.input.closures,
                 args.closure_tolerance,
                 args.closure_angle,
+                outcome.input.settings.placement,
             )
         });
         let mut warnings = outcome.warnings.clone();

@@ -101,6 +101,9 @@ pub struct SettingsArgs {
     /// The line the track is canted about, where the rails lie (SPEC 7): centreline, low_rail, high_rail, left_rail or right_rail [default: centreline for tables, the file's for IFC and LandXML].
     #[arg(long, value_name = "LINE", value_parser = named::<crate::input::CantPivot>())]
     pub cant_pivot: Option<crate::input::CantPivot>,
+    /// Of an IFC or LandXML file: each element from its own stated start (stated), or one curve integrated from the first (integrated) [default: stated] (docs/import.md).
+    #[arg(long, value_name = "HOW", value_parser = named::<crate::input::Placement>())]
+    pub placement: Option<crate::input::Placement>,
 }
 
 impl SettingsArgs {
@@ -114,6 +117,7 @@ impl SettingsArgs {
             bank_interpolation: self.bank_interpolation,
             stationing: self.stationing,
             cant_pivot: self.cant_pivot,
+            placement: self.placement,
         }
     }
 }

@@ -301,6 +301,7 @@ fn convert_alignments(
             &outcome.input.closures,
             options.closure.0,
             options.closure.1,
+            outcome.input.settings.placement,
         );
         let name = several.then(|| outcome.input.name.clone());
         warnings.extend(

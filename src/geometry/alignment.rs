@@ -9,8 +9,8 @@
 use super::limits::{MAX_ABS_S, MAX_CANT_BASE, MAX_CURVATURE, MAX_SEGMENT_TURN};
 
 pub use super::element::{
-    BankFormula, BankInterpolation, CantLaw, CantPivot, Element, HorizontalLaw, Stationing,
-    VerticalLaw,
+    BankFormula, BankInterpolation, CantLaw, CantPivot, Element, HorizontalLaw, Placement,
+    Stationing, VerticalLaw,
 };
 
 /// What the geometry needs besides the elements.
@@ -136,6 +136,19 @@ pub struct Alignment {
     vertical: Vec<Element<VerticalLaw>>,
     cant: Vec<Element<CantLaw>>,
     settings: TrackSettings,
+    stated: Option<Stated>,
+}
+
+/// Where an alignment file places its horizontal elements (SPEC section 6,
+/// "Placement"): with it, [`super::Track::new`] lays each element out from
+/// its own stated start and takes up the misfit to the next one inside it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stated {
+    /// Per horizontal element, in order: its stated start point (x, y) [m]
+    /// and direction ψ [rad].
+    pub starts: Vec<([f64; 2], f64)>,
+    /// Where the last element ends, where the file states it [m].
+    pub end: Option<[f64; 2]>,
 }
 
 /// Largest mismatch between element ends and starts treated as contiguous,
@@ -480,7 +493,40 @@ impl Alignment {
             vertical,
             cant,
             settings,
+            stated: None,
         })
+    }
+
+    /// The alignment placed where `stated` says: one start per horizontal
+    /// element, every coordinate finite (else an error, and nothing changes).
+    pub fn with_stated(mut self, stated: Stated) -> Result<Alignment, AlignmentError> {
+        if stated.starts.len() != self.horizontal.len() {
+            return Err(AlignmentError::Setting(format!(
+                "{} stated starts for {} horizontal elements: expected one each",
+                stated.starts.len(),
+                self.horizontal.len()
+            )));
+        }
+        let finite = stated
+            .starts
+            .iter()
+            .all(|(p, d)| p[0].is_finite() && p[1].is_finite() && d.is_finite())
+            && stated
+                .end
+                .is_none_or(|p| p[0].is_finite() && p[1].is_finite());
+        if !finite {
+            return Err(AlignmentError::Setting(
+                "stated starts: expected finite points and directions".into(),
+            ));
+        }
+        self.stated = Some(stated);
+        Ok(self)
+    }
+
+    /// Where the file places the horizontal elements, for stated placement
+    /// (`None`: one curve integrated from the origin).
+    pub fn stated(&self) -> Option<&Stated> {
+        self.stated.as_ref()
     }
 
     /// The stations where a segment of the track starts, and the last one:

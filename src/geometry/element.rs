@@ -33,6 +33,20 @@ crate::named::named_enum! {
 }
 
 crate::named::named_enum! {
+    /// Where an alignment file's elements are laid out (SPEC section 6, "Placement").
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Placement {
+        /// Each horizontal element from its own stated start point and direction, the
+        /// misfit to the next stated start taken up inside it (alignment files' default).
+        #[default]
+        Stated => "stated",
+        /// One curve integrated from the first stated point: the misfits add up along the track.
+        Integrated => "integrated",
+    }
+}
+
+crate::named::named_enum! {
     /// How the track bank angle φ_t follows from the cant e and the cant base B.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
     #[serde(rename_all = "lowercase")]

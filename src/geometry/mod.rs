@@ -14,6 +14,7 @@ pub mod jet;
 pub mod laws;
 pub mod limits;
 pub mod offset;
+pub mod placement;
 pub mod polynomial;
 pub mod quadrature;
 pub mod quantities;

@@ -8,6 +8,7 @@ use super::frame::{normal_of, quaternion_components};
 use super::jet::Jet;
 use super::laws::{Cant, Horizontal, Vertical, VerticalState};
 use super::offset::FrameJet;
+use super::placement::Blend;
 use super::quadrature::{gauss_legendre, sin_minus_x_cos, sinc};
 use super::quantities::{self, Angle, AngleMemo, CosMemo};
 use nalgebra::Vector3;
@@ -182,6 +183,10 @@ pub struct Segment {
     stationing: Stationing,
     /// The segment's laws as straight lines, where they are (P1's segment).
     linear: Option<Linear>,
+    /// Stated placement's blend of the horizontal element the segment lies
+    /// in, with the position at the start as integrated (before the blend):
+    /// `position_start` is that plus the blend there.
+    blend: Option<(Blend, Vector3<f64>)>,
 }
 
 /// A segment of P1: C_H, θ and φ_t linear in the arc length. Its values
@@ -546,6 +551,7 @@ impl Segment {
             cant,
             stationing,
             linear,
+            blend: None,
         };
         segment.s_end = s_start + segment.arc_length_between(0.0, segment.length());
         segment
@@ -931,7 +937,34 @@ impl Segment {
     /// [`Segment::position_at`] with the sines and cosines of the last node in `memo`.
     #[inline(always)]
     pub(crate) fn position_memo(&self, t: f64, memo: &mut NodeMemo) -> Vector3<f64> {
-        self.position_start + self.displacement_memo(0.0, t, self.psi_start, memo)
+        match &self.blend {
+            None => self.position_start + self.displacement_memo(0.0, t, self.psi_start, memo),
+            Some((b, raw)) => {
+                raw + self.displacement_memo(0.0, t, self.psi_start, memo)
+                    + b.offset(self.station_at(t))
+            }
+        }
+    }
+
+    /// The blend of stated placement the segment's positions carry, if any.
+    pub fn blend(&self) -> Option<&Blend> {
+        self.blend.as_ref().map(|(b, _)| b)
+    }
+
+    /// How much more the blend moves the track at `tb` than at `ta`
+    /// (`None` without a blend): what positions integrated from `ta` add.
+    #[inline(always)]
+    pub(crate) fn blend_between(&self, ta: f64, tb: f64) -> Option<Vector3<f64>> {
+        self.blend
+            .as_ref()
+            .map(|(b, _)| b.offset(self.station_at(tb)) - b.offset(self.station_at(ta)))
+    }
+
+    /// Takes up `blend` in the segment's positions (stated placement).
+    pub(crate) fn set_blend(&mut self, blend: Blend) {
+        let raw = self.position_start;
+        self.position_start = raw + blend.offset(self.station_start);
+        self.blend = Some((blend, raw));
     }
 
     /// The SPEC quantities at distance `t` from the start with heading `psi`,

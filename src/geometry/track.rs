@@ -2,10 +2,44 @@
 //! their breakpoints into segments, chained so that heading, arc length and
 //! position are continuous at every joint (SPEC sections 2 and 6).
 
-use super::alignment::{Alignment, Element, TrackSettings};
+use super::alignment::Stated;
+use super::alignment::{Alignment, Element, HorizontalLaw, TrackSettings};
 use super::laws::{Cant, Horizontal, Vertical};
+use super::placement::Blend;
 use super::segment::{Changed, Limit, Segment, State};
 use nalgebra::Vector3;
+use std::f64::consts::TAU;
+
+/// Blends into each horizontal element of `h` the misfit between its end,
+/// as `segments` integrate it from its stated start, and the next stated
+/// start (or the stated end; none after the last element without one).
+fn take_up_misfits(segments: &mut [Segment], h: &[Element<HorizontalLaw>], stated: &Stated) {
+    let element_of = |seg: &Segment| covering(h, seg.station_start, seg.station_end);
+    let mut ends = vec![None; h.len()];
+    for seg in segments.iter() {
+        ends[element_of(seg)] = Some(seg.position_at(seg.length()));
+    }
+    let blends: Vec<Option<Blend>> = (0..h.len())
+        .map(|k| {
+            let target = match stated.starts.get(k + 1) {
+                Some((p, _)) => Some(*p),
+                None => stated.end,
+            }?;
+            let end = ends[k]?;
+            let delta = [target[0] - end[0], target[1] - end[1]];
+            (delta != [0.0, 0.0]).then_some(Blend {
+                delta,
+                start: h[k].start,
+                length: h[k].length(),
+            })
+        })
+        .collect();
+    for seg in segments.iter_mut() {
+        if let Some(b) = blends[element_of(seg)] {
+            seg.set_blend(b);
+        }
+    }
+}
 
 /// The track centerline of a valid [`Alignment`]: at least one segment, so
 /// at least two points, by construction.
@@ -33,6 +67,19 @@ impl Track {
     /// Builds the track of `alignment`: one segment between each two
     /// consecutive breakpoints of its horizontal, vertical and cant layouts.
     pub fn new(alignment: &Alignment) -> Track {
+        Track::build(alignment, alignment.stated())
+    }
+
+    /// The track of `alignment` integrated as one curve from its origin,
+    /// whatever placement it states: what the closure report measures
+    /// stated points against.
+    pub fn integrated(alignment: &Alignment) -> Track {
+        Track::build(alignment, None)
+    }
+
+    /// The track, each horizontal element laid out from its start in
+    /// `stated` (the misfit to the next taken up inside it) where given.
+    fn build(alignment: &Alignment, stated: Option<&Stated>) -> Track {
         let settings = *alignment.settings();
         let (h, v, c) = (
             alignment.horizontal(),
@@ -75,10 +122,25 @@ impl Track {
                 vertical: index > 0 && starts_at(v, a),
                 cant: index > 0 && starts_at(c, a),
             };
+            let element = covering(h, a, b);
+            if let Some(stated) = stated {
+                if index == 0 || changed.horizontal {
+                    // The element starts where the file says, in its direction
+                    // (unwrapped to the heading so far: ψ is continuous).
+                    let (point, direction) = stated.starts[element];
+                    let turns = ((psi - direction) / TAU).round();
+                    psi = match turns == 0.0 {
+                        true => direction,
+                        false => direction + TAU * turns,
+                    };
+                    position[0] = point[0];
+                    position[1] = point[1];
+                }
+            }
             let segment = Segment::new(
                 index,
                 [a, b],
-                horizontals[covering(h, a, b)],
+                horizontals[element],
                 verticals[covering(v, a, b)],
                 cants[covering(c, a, b)],
                 settings.stationing,
@@ -93,6 +155,9 @@ impl Track {
             position = segment.position_at(segment.length());
             s = segment.s_end;
             segments.push(segment);
+        }
+        if let Some(stated) = stated {
+            take_up_misfits(&mut segments, h, stated);
         }
         Track { segments, settings }
     }

@@ -5,6 +5,7 @@
 //! Plain values, shared by the importers that compute them and the track
 //! inputs that carry them.
 
+use crate::geometry::alignment::Placement;
 use crate::number::{aligned_columns, format_f64, four_digits};
 use crate::report::{Warning, WarningKind};
 use std::fmt;
@@ -72,23 +73,37 @@ pub struct Closure {
 /// The closure of one alignment as a table for the terminal, and its
 /// warnings: one for each segment that does not close on the segment before
 /// it (misfit above `distance` [m] or `angle` [rad]: the place where the
-/// file contradicts itself), and one where the built track, which carries
-/// every misfit before, passes farther than that from a stated start.
+/// file contradicts itself), and, with `integrated` placement, one where the
+/// built track, which carries every misfit before, passes farther than that
+/// from a stated start. With `stated` placement each segment starts at its
+/// stated start, the segment misfit before it is what the segment before
+/// takes up (its position) and the kink at the joint (its direction).
 pub fn closure_report(
     label: &str,
     closures: &[Closure],
     distance: f64,
     angle: f64,
+    placement: Placement,
 ) -> (String, Vec<Warning>) {
+    let stated = placement == Placement::Stated;
     let human = |x: f64| four_digits(Some(x));
+    let heads: [&str; 4] = match stated {
+        false => ["track misfit [m]", "[rad]", "segment misfit [m]", "[rad]"],
+        true => [
+            "integrated misfit [m]",
+            "[rad]",
+            "taken up [m]",
+            "kink [rad]",
+        ],
+    };
     let mut rows: Vec<[String; 7]> = vec![[
         "segment".into(),
         "station [m]".into(),
         "entity".into(),
-        "track misfit [m]".into(),
-        "[rad]".into(),
-        "segment misfit [m]".into(),
-        "[rad]".into(),
+        heads[0].into(),
+        heads[1].into(),
+        heads[2].into(),
+        heads[3].into(),
     ]];
     let over = |d: f64, a: f64| d > distance || a.abs() > angle;
     let tolerance =
@@ -111,12 +126,22 @@ pub fn closure_report(
                 format!("segment {}", c.segment)
             };
             let misfit = format!("{} m and {} rad", human(c.local[0]), human(c.local[1]));
+            let taken = match stated {
+                false => String::new(),
+                true => format!(
+                    "; segment {} takes up the {} m inside it and the track turns by the {} rad there \
+                     (stated placement)",
+                    c.segment - 1,
+                    human(c.local[0]),
+                    human(c.local[1])
+                ),
+            };
             warnings.push(Warning {
                 kind: WarningKind::SegmentMisfit,
                 scope: Some(label.to_string()),
                 text: format!(
                     "{label}: {what} ({}, station {} m) lies {misfit} from the end of segment {} \
-                     laid out from its own stated start ({tolerance})",
+                     laid out from its own stated start{taken} ({tolerance})",
                     c.source,
                     format_f64(c.station),
                     c.segment - 1,
@@ -143,8 +168,9 @@ pub fn closure_report(
             .expect("not empty")
     };
     let (far, turned) = (worst(&|c| c.distance), worst(&|c| c.direction.abs()));
-    // Where no segment is off on its own, small misfits can still add up.
-    if warnings.is_empty() && (over(far.distance, 0.0) || over(0.0, turned.direction)) {
+    // Where no segment is off on its own, small misfits can still add up
+    // (along one integrated curve: stated placement starts each segment afresh).
+    if !stated && warnings.is_empty() && (over(far.distance, 0.0) || over(0.0, turned.direction)) {
         let place = |c: &Closure| format!("{}, station {} m", c.source, format_f64(c.station));
         let text = format!(
             "{label}: the built track passes {} m from the stated point at {} and turns {} rad from the stated direction at {}: \
@@ -162,22 +188,73 @@ pub fn closure_report(
             size: 0.0,
         });
     }
-    let mut text = format!(
-        "closure of {label}: {}, largest misfit {} m, {} rad to the built track, \
-         {} m, {} rad to the segment before\n",
-        crate::report::counted(closures.len(), "stated point", "stated points"),
-        human(far.distance),
-        human(turned.direction.abs()),
-        human(closures.iter().map(|c| c.local[0]).fold(0.0, f64::max)),
-        human(
-            closures
-                .iter()
-                .map(|c| c.local[1].abs())
-                .fold(0.0, f64::max)
+    let points = crate::report::counted(closures.len(), "stated point", "stated points");
+    let mut text = match stated {
+        false => format!(
+            "closure of {label}: {points}, largest misfit {} m, {} rad to the built track, \
+             {} m, {} rad to the segment before\n",
+            human(far.distance),
+            human(turned.direction.abs()),
+            human(closures.iter().map(|c| c.local[0]).fold(0.0, f64::max)),
+            human(
+                closures
+                    .iter()
+                    .map(|c| c.local[1].abs())
+                    .fold(0.0, f64::max)
+            ),
         ),
-    );
+        true => {
+            let (taken, kink) = (worst(&|c| c.local[0]), worst(&|c| c.local[1].abs()));
+            // The segment that takes a misfit up is the one before the stated point.
+            format!(
+                "closure of {label}: {points}, each segment placed at its stated start: largest misfit {} m, \
+                 taken up in segment {} (before {}), largest kink {} rad (at {}); \
+                 integrated from the first point the track would pass {} m, {} rad from them\n",
+                human(taken.local[0]),
+                taken.segment - 1,
+                taken.source,
+                human(kink.local[1].abs()),
+                kink.source,
+                human(far.distance),
+                human(turned.direction.abs()),
+            )
+        }
+    };
     if closures.len() <= 20 {
         text.push_str(&aligned_columns(&rows));
     }
     (text, warnings)
+}
+
+/// The first segment misfit beyond `limits` (distance [m], angle [rad]) of
+/// an alignment file's tracks, as an error at the segment's line: what
+/// `--strict` makes of the closure warnings.
+pub fn refuse_misfits(
+    inputs: &[crate::input::TrackInput],
+    alignments: &[crate::input::import::ImportedAlignment],
+    limits: (f64, f64),
+) -> Result<(), crate::error::InputError> {
+    for (input, a) in inputs.iter().zip(alignments) {
+        let (_, warnings) = closure_report(
+            &a.label(),
+            &input.closures,
+            limits.0,
+            limits.1,
+            input.settings.placement,
+        );
+        if let Some(w) = warnings.first() {
+            let line = input
+                .closures
+                .iter()
+                .find(|c| c.local[0] > limits.0 || c.local[1].abs() > limits.1)
+                .map_or(a.source.line(), |c| c.source.line());
+            return Err(crate::error::InputError::new(
+                &input.path,
+                line,
+                0,
+                format!("{} (--strict)", w.text),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -29,7 +29,9 @@ use crate::geometry::alignment::{Alignment, TrackSettings};
 use crate::geometry::shape::Shape;
 use std::path::{Path, PathBuf};
 
-pub use crate::geometry::alignment::{BankFormula, BankInterpolation, CantPivot, Stationing};
+pub use crate::geometry::alignment::{
+    BankFormula, BankInterpolation, CantPivot, Placement, Stationing,
+};
 pub use file::{read_csv_text, read_text};
 pub use pick::read_track_named;
 pub use source::{alignment_output_names, read_table_text, read_track, read_tracks};
@@ -313,6 +315,8 @@ pub struct Settings {
     pub stationing: Stationing,
     /// The line the track is canted about: where the rails lie (SPEC section 7).
     pub cant_pivot: CantPivot,
+    /// Where an alignment file's elements are laid out (no effect on a segment table).
+    pub placement: Placement,
 }
 
 impl Default for Settings {
@@ -327,6 +331,7 @@ impl Default for Settings {
             bank_interpolation: BankInterpolation::Angle,
             stationing: Stationing::Arc,
             cant_pivot: CantPivot::Centreline,
+            placement: Placement::Stated,
         }
     }
 }
@@ -364,6 +369,8 @@ pub struct SettingsOverride {
     pub stationing: Option<Stationing>,
     /// `--cant-pivot`.
     pub cant_pivot: Option<CantPivot>,
+    /// `--placement`.
+    pub placement: Option<Placement>,
 }
 
 impl SettingsOverride {
@@ -377,6 +384,7 @@ impl SettingsOverride {
             "bank_interpolation" => self.bank_interpolation.is_some(),
             "stationing" => self.stationing.is_some(),
             "cant_pivot" => self.cant_pivot.is_some(),
+            "placement" => self.placement.is_some(),
             _ => false,
         }
     }
@@ -403,6 +411,9 @@ impl SettingsOverride {
         }
         if let Some(v) = self.cant_pivot {
             base.cant_pivot = v;
+        }
+        if let Some(v) = self.placement {
+            base.placement = v;
         }
         base
     }
@@ -470,6 +481,12 @@ impl TrackInput {
     /// The track of the input.
     pub fn track(&self) -> crate::geometry::Track {
         crate::geometry::Track::new(&self.alignment)
+    }
+
+    /// The track integrated as one curve from the first point, whatever the
+    /// placement: what the closure of an alignment file is measured against.
+    pub fn integrated_track(&self) -> crate::geometry::Track {
+        crate::geometry::Track::integrated(&self.alignment)
     }
 }
 

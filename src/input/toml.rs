@@ -36,8 +36,8 @@
 
 use super::csv::{set_name, set_number, Quantity};
 use super::{
-    read_text, BankFormula, BankInterpolation, CantPivot, Field, LineIndex, Settings, Stationing,
-    TableRow, Units,
+    read_text, BankFormula, BankInterpolation, CantPivot, Field, LineIndex, Placement, Settings,
+    Stationing, TableRow, Units,
 };
 use crate::error::{Error, InputError};
 use serde::Deserialize;
@@ -102,6 +102,7 @@ struct SettingsFile {
     bank_interpolation: Option<BankInterpolation>,
     stationing: Option<Stationing>,
     cant_pivot: Option<CantPivot>,
+    placement: Option<Placement>,
 }
 
 /// Reads and checks the format of a TOML track file (the table rules are checked by the caller).
@@ -341,6 +342,9 @@ fn settings_from(
     }
     if let Some(p) = file.cant_pivot {
         settings.cant_pivot = p;
+    }
+    if let Some(p) = file.placement {
+        settings.placement = p;
     }
     if let Some(b) = file.bank_interpolation {
         settings.bank_interpolation = b;

@@ -130,8 +130,13 @@ fn noise(track: &Track, a: &Node, b: &Node) -> f64 {
 /// Builds `input` with `--ancf` at `spacing` and compares every element's stated errors with the measured ones.
 fn compare(input: &Path, spacing: Option<f64>) -> Comparison {
     let dir = tempfile::tempdir().unwrap();
+    // One integrated curve: stated placement's blend turns the tangent by up
+    // to 1.5|δ|/L, which the node frames (and so the nodal gradients) leave
+    // out (docs/import.md, "Placement"), so the errors stated here hold for
+    // the integrated track only.
     let overrides = SettingsOverride {
         spacing,
+        placement: Some(trackprep::input::Placement::Integrated),
         ..Default::default()
     };
     let built = Build::new(input)

@@ -351,7 +351,7 @@ fn real_closures(name: &str) -> Vec<(String, Vec<Misfit>)> {
             let track = a
                 .track_input(&path, "real", &Default::default())
                 .unwrap_or_else(|e| panic!("{name}: {e}"))
-                .track();
+                .integrated_track();
             let c = a
                 .closure(&track)
                 .iter()
@@ -467,7 +467,7 @@ fn real_closures_of(path: &Path, a: &trackprep::input::import::ImportedAlignment
     let track = a
         .track_input(path, "real", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     a.closure(&track)
         .iter()
         .map(|c| (0, c.distance, c.direction))
@@ -494,7 +494,7 @@ fn real_rfi_cubics_to_and_from_curves_close_on_their_stated_parabolas() {
     let track = a
         .track_input(&path, "real", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     let closures = a.closure(&track);
     assert_eq!(closures.len(), 16);
     let id = |c: &trackprep::input::import::Closure| match c.source {
@@ -532,7 +532,7 @@ fn real_rfi_cubics_to_and_from_curves_close_on_their_stated_parabolas() {
     let track = a
         .track_input(&path, "real", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     let c = &a.closure(&track)[2];
     assert_eq!(id(c), 47);
     assert!(

@@ -40,7 +40,7 @@ fn closure(a: &ImportedAlignment, path: &Path, end: [f64; 2]) -> (f64, f64) {
     let track = a
         .track_input(path, "t", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     let (mut dp, mut dd) = (0.0f64, 0.0f64);
     for s in &a.starts {
         let p = track.position_at(s.station);
@@ -74,7 +74,7 @@ fn element_closure(a: &ImportedAlignment, path: &Path) -> f64 {
         let track = one
             .track_input(path, "t", &Default::default())
             .unwrap()
-            .track();
+            .integrated_track();
         let p = track.position_at(a.horizontal[k].end);
         let next = a.starts[k + 1].point;
         worst = worst.max((p[0] - next[0]).hypot(p[1] - next[1]));
@@ -142,7 +142,7 @@ fn a_biquadratic_parabola_closes_on_its_stated_end_as_the_polynomial_run_along_t
     let track = a
         .track_input(&landxml(name), "t", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     let end = a.closure(&track).pop().unwrap();
     assert!(end.is_end && end.local[1].abs() < 1e-7, "{end:?}");
     // Read as Helmert's law instead, the same element misses its End.
@@ -156,7 +156,7 @@ fn a_biquadratic_parabola_closes_on_its_stated_end_as_the_polynomial_run_along_t
     let track = helmert
         .track_input(&landxml(name), "t", &Default::default())
         .unwrap()
-        .track();
+        .integrated_track();
     let end = helmert.closure(&track).pop().unwrap();
     assert!(
         (0.015..0.016).contains(&end.distance) && (5.0e-4..5.2e-4).contains(&end.direction.abs()),

@@ -21,6 +21,7 @@ mod irregularities;
 mod lv;
 mod mcap;
 mod parquet;
+mod placement;
 mod plot;
 mod properties;
 mod rails;

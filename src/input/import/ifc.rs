@@ -1116,7 +1116,7 @@ mod tests {
         let track = a
             .track_input(Path::new("t.ifc"), "t", &Default::default())
             .unwrap()
-            .track();
+            .integrated_track();
         let p = track.position_at(150.0);
         let (x, y) = (
             60.0 + 500.0 * 0.2f64.sin(),

@@ -15,7 +15,8 @@ pub use super::closure::{closure_report, Closure, Source};
 
 use crate::error::{Error, InputError};
 use crate::geometry::alignment::{
-    Alignment, AlignmentError, CantLaw, Element, HorizontalLaw, Layout, Stationing, VerticalLaw,
+    Alignment, AlignmentError, CantLaw, Element, HorizontalLaw, Layout, Placement, Stated,
+    Stationing, VerticalLaw,
 };
 use crate::geometry::laws::Vertical;
 use crate::geometry::shape::Shape;
@@ -213,6 +214,15 @@ impl ImportedAlignment {
             settings.track_settings(),
         )
         .map_err(|e| self.alignment_error(path, &e, &starts))?;
+        let alignment = match settings.placement {
+            Placement::Integrated => alignment,
+            Placement::Stated => alignment
+                .with_stated(Stated {
+                    starts: self.starts.iter().map(|s| (s.point, s.direction)).collect(),
+                    end: self.end.map(|s| s.point),
+                })
+                .map_err(|e| at(e.to_string()))?,
+        };
         validate::check_node_count(&alignment, settings.spacing).map_err(at)?;
         let mut input = TrackInput {
             name: name.to_string(),
@@ -223,7 +233,10 @@ impl ImportedAlignment {
             alignment,
             closures: Vec::new(),
         };
-        input.closures = self.closure(&input.track());
+        // Against the one integrated curve, whatever the placement: the track
+        // misfit is what integration adds up, the segment misfit what stated
+        // placement takes up.
+        input.closures = self.closure(&crate::geometry::Track::integrated(&input.alignment));
         Ok(input)
     }
 
@@ -742,7 +755,7 @@ mod tests {
         let track = a
             .track_input(Path::new("a.xml"), "a", &Default::default())
             .unwrap()
-            .track();
+            .integrated_track();
         a.closure(&track)
     }
 
@@ -763,7 +776,7 @@ mod tests {
             c[1]
         );
         assert!((c[1].distance - 0.1).abs() < 1e-6 && (c[1].direction - kink).abs() < 1e-15);
-        let (text, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (text, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert!(text.contains("2 stated points"), "{text}");
         // One warning, at the kink; the end closes on its own segment.
         assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -776,7 +789,7 @@ mod tests {
         );
         // An end stated 5 cm short of the second line's end is named as the end.
         let c = closures_of(&two_lines(0.0, Some([1199.95, 2000.0])));
-        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert_eq!(warnings.len(), 1, "{warnings:?}");
         assert!(
             warnings[0]
@@ -791,9 +804,9 @@ mod tests {
             small,
             Some([1100.0 + 100.0 * small.cos(), 2000.0 + 100.0 * small.sin()]),
         ));
-        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert!(warnings.is_empty(), "{warnings:?}");
-        let (_, warnings) = closure_report("A", &c, 1e-5, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-5, 1e-6, Placement::Integrated);
         assert_eq!(warnings.len(), 1, "{warnings:?}");
         assert!(
             warnings[0]

@@ -1,0 +1,99 @@
+//! Stated placement (SPEC section 6, issue 29): every horizontal element of
+//! a real alignment file is laid out from its own stated start, so the
+//! built track passes through every stated point, with positions
+//! continuous; `integrated` keeps the one curve from the first point.
+
+use std::path::{Path, PathBuf};
+use trackprep::geometry::Track;
+use trackprep::input::import::{read_file, FileKind, ImportedAlignment};
+use trackprep::input::{Placement, SettingsOverride, TrackInput};
+use trackprep::mesh::Mesh;
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+/// Every alignment of `name` with its track input under `placement`.
+fn inputs(name: &str, placement: Placement) -> Vec<(ImportedAlignment, TrackInput)> {
+    let path = sample(name);
+    let file = read_file(&path, FileKind::of(&path).unwrap()).unwrap();
+    let overrides = SettingsOverride {
+        placement: Some(placement),
+        ..Default::default()
+    };
+    file.alignments
+        .into_iter()
+        .map(|a| {
+            let input = a
+                .track_input(&path, "t", &overrides)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            (a, input)
+        })
+        .collect()
+}
+
+/// The farthest a stated point (starts and the stated end) lies from the
+/// node at its station [m], and the longest plan step between nodes [m].
+fn fit(a: &ImportedAlignment, input: &TrackInput) -> (f64, f64) {
+    let track = input.track();
+    let mesh = Mesh::new(&track, input.settings.spacing);
+    let nodes: Vec<_> = mesh.iter().collect();
+    let mut far: f64 = 0.0;
+    for s in a.starts.iter().chain(&a.end) {
+        let k = nodes.partition_point(|n| n.state.station < s.station - 1e-9);
+        let node = nodes
+            .get(k)
+            .filter(|n| (n.state.station - s.station).abs() < 1e-6)
+            .unwrap_or_else(|| panic!("no node at station {}", s.station));
+        let d = (node.position[0] - s.point[0]).hypot(node.position[1] - s.point[1]);
+        far = far.max(d);
+    }
+    let step = nodes
+        .windows(2)
+        .map(|w| (w[1].position[0] - w[0].position[0]).hypot(w[1].position[1] - w[0].position[1]))
+        .fold(0.0, f64::max);
+    (far, step)
+}
+
+const REAL: [&str; 9] = [
+    "ifc/real/UT_AWC_1_no_geometry.ifc",
+    "ifc/real/UT_AWC_2_no_geometry.ifc",
+    "ifc/real/UT_AWC_3_no_geometry.ifc",
+    "ifc/real/UT_AWC_4_no_geometry.ifc",
+    "ifc/real/UT_AWC_6_no_geometry.ifc",
+    "ifc/real/UT_AWC_7_GeometryGym.ifc",
+    "ifc/real/Exit_Turnout_Huni_Valley_Station.ifc",
+    "landxml/geoviite_clothoids_excerpt.xml",
+    "landxml/geoviite_biquadratic_parabola_excerpt.xml",
+];
+
+#[test]
+fn every_stated_start_of_the_real_samples_is_a_node_of_the_built_track() {
+    for name in REAL {
+        for (a, input) in inputs(name, Placement::Stated) {
+            let (far, step) = fit(&a, &input);
+            assert!(far <= 1e-6, "{name} {}: {far} m", a.label());
+            // No jump: consecutive nodes no farther apart than the spacing
+            // (and the blend's stretch, 1.5|δ|/L of it at most).
+            assert!(
+                step <= input.settings.spacing * (1.0 + 1e-4),
+                "{name} {}: a step of {step} m",
+                a.label()
+            );
+        }
+    }
+}
+
+#[test]
+fn integrated_placement_passes_the_stated_points_as_far_as_the_misfits_add_up() {
+    // SBB UT_AWC_1: one curve from the first point ends 7.4 mm off.
+    let (a, input) = inputs("ifc/real/UT_AWC_1_no_geometry.ifc", Placement::Integrated)
+        .pop()
+        .unwrap();
+    let (far, _) = fit(&a, &input);
+    assert!((0.0073..0.0074).contains(&far), "{far} m");
+    let integrated = Track::integrated(&input.alignment);
+    assert_eq!(input.track(), integrated);
+}
