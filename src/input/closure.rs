@@ -68,6 +68,24 @@ pub struct Closure {
     /// Whether this is the end the file states for its last segment
     /// (`segment` is then one past the last).
     pub is_end: bool,
+    /// The length of the segment before [m] (in stations): the one that
+    /// takes the misfit up under stated placement.
+    pub length: f64,
+}
+
+impl Closure {
+    /// Under stated placement, the largest turn of the tangent [rad] and the
+    /// largest curvature [1/m] the blend adds inside the segment before,
+    /// which the node columns leave out: 1.5|δ|/L and 6|δ|/L² (see
+    /// [`crate::geometry::placement`]).
+    pub fn blend_bounds(&self) -> [f64; 2] {
+        crate::geometry::placement::Blend {
+            delta: [self.local[0], 0.0],
+            start: self.station - self.length,
+            length: self.length,
+        }
+        .bounds()
+    }
 }
 
 /// The closure of one alignment as a table for the terminal, and its
@@ -96,7 +114,7 @@ pub fn closure_report(
             "kink [rad]",
         ],
     };
-    let mut rows: Vec<[String; 7]> = vec![[
+    let mut rows: Vec<Vec<String>> = vec![vec![
         "segment".into(),
         "station [m]".into(),
         "entity".into(),
@@ -105,12 +123,16 @@ pub fn closure_report(
         heads[2].into(),
         heads[3].into(),
     ]];
+    if stated {
+        // What the blend of the segment before adds, which ψ and C_H leave out.
+        rows[0].extend(["blend turn [rad]".into(), "blend C [1/m]".into()]);
+    }
     let over = |d: f64, a: f64| d > distance || a.abs() > angle;
     let tolerance =
         format!("tolerance {distance} m, {angle} rad: --closure-tolerance, --closure-angle");
     let mut warnings = Vec::new();
     for c in closures {
-        rows.push([
+        let mut row = vec![
             c.segment.to_string(),
             format_f64(c.station),
             c.source.to_string(),
@@ -118,7 +140,11 @@ pub fn closure_report(
             human(c.direction),
             human(c.local[0]),
             human(c.local[1]),
-        ]);
+        ];
+        if stated {
+            row.extend(c.blend_bounds().map(human));
+        }
+        rows.push(row);
         if over(c.local[0], c.local[1]) {
             let what = if c.is_end {
                 "the end the file states".to_string()
@@ -126,10 +152,15 @@ pub fn closure_report(
                 format!("segment {}", c.segment)
             };
             let misfit = format!("{} m and {} rad", human(c.local[0]), human(c.local[1]));
-            let taken = match stated {
-                false => String::new(),
-                true => format!(
-                    "; segment {} takes up the {} m inside it and the track turns by the {} rad there \
+            let taken = match (stated, c.local[1].abs() > angle) {
+                (false, _) => String::new(),
+                (true, false) => format!(
+                    "; segment {} takes up the {} m inside it (stated placement)",
+                    c.segment - 1,
+                    human(c.local[0]),
+                ),
+                (true, true) => format!(
+                    "; segment {} takes up the {} m inside it and the track kinks by {} rad at the joint \
                      (stated placement)",
                     c.segment - 1,
                     human(c.local[0]),
@@ -206,24 +237,44 @@ pub fn closure_report(
         true => {
             let (taken, kink) = (worst(&|c| c.local[0]), worst(&|c| c.local[1].abs()));
             // The segment that takes a misfit up is the one before the stated point.
+            let bound = |k: usize| {
+                closures
+                    .iter()
+                    .map(|c| c.blend_bounds()[k])
+                    .fold(0.0, f64::max)
+            };
             format!(
-                "closure of {label}: {points}, each segment placed at its stated start: largest misfit {} m, \
-                 taken up in segment {} (before {}), largest kink {} rad (at {}); \
+                "closure of {label}: {points}, each segment placed at its stated start; largest misfit {} m \
+                 taken up in segment {} (before {}), largest kink {} rad (at {}); the blends turn the tangent \
+                 by up to {} rad and add up to {} 1/m to the curvature, which ψ and C_H leave out; \
                  integrated from the first point the track would pass {} m, {} rad from them\n",
                 human(taken.local[0]),
                 taken.segment - 1,
                 taken.source,
                 human(kink.local[1].abs()),
                 kink.source,
+                human(bound(0)),
+                human(bound(1)),
                 human(far.distance),
                 human(turned.direction.abs()),
             )
         }
     };
     if closures.len() <= 20 {
-        text.push_str(&aligned_columns(&rows));
+        let table = match stated {
+            true => aligned_columns(&fixed::<9>(rows)),
+            false => aligned_columns(&fixed::<7>(rows)),
+        };
+        text.push_str(&table);
     }
     (text, warnings)
+}
+
+/// `rows`, each of `N` cells, as arrays.
+fn fixed<const N: usize>(rows: Vec<Vec<String>>) -> Vec<[String; N]> {
+    rows.into_iter()
+        .map(|r| r.try_into().expect("every row has the header's cells"))
+        .collect()
 }
 
 /// The first segment misfit beyond `limits` (distance [m], angle [rad]) of

@@ -612,6 +612,7 @@ impl ImportedAlignment {
                         turn(stated.direction - laid_direction),
                     ],
                     is_end: k + 2 > self.starts.len(),
+                    length: stated.station - before.station,
                 }
             })
             .collect()
