@@ -329,13 +329,8 @@ fn describe_alignments(path: &Path, kind: crate::input::import::FileKind) -> Res
         );
         match a.track_input(path, name, &Default::default()) {
             Ok(input) => {
-                let (text, _) = crate::input::closure::closure_report(
-                    &a.label(),
-                    &input.closures,
-                    1e-3,
-                    1e-6,
-                    input.settings.placement,
-                );
+                let (text, _) =
+                    crate::input::closure::alignment_report(&a.label(), &input, 1e-3, 1e-6);
                 for line in text.lines() {
                     let _ = writeln!(out, "  {line}");
                 }

@@ -126,12 +126,11 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
     let mut text = String::new();
     for (k, outcome) in outcomes.iter().enumerate() {
         let closure = alignments.get(k).map(|a| {
-            crate::input::closure::closure_report(
+            crate::input::closure::alignment_report(
                 &a.label(),
-                &outcome.input.closures,
+                &outcome.input,
                 args.closure_tolerance,
                 args.closure_angle,
-                outcome.input.settings.placement,
             )
         });
         let mut warnings = outcome.warnings.clone();

@@ -296,12 +296,11 @@ fn convert_alignments(
     for (outcome, alignment) in outcomes.into_iter().zip(&alignments) {
         segments += outcome.segments;
         length += outcome.length;
-        let (_, closure) = crate::input::closure::closure_report(
+        let (_, closure) = crate::input::closure::alignment_report(
             &alignment.label(),
-            &outcome.input.closures,
+            &outcome.input,
             options.closure.0,
             options.closure.1,
-            outcome.input.settings.placement,
         );
         let name = several.then(|| outcome.input.name.clone());
         warnings.extend(

@@ -149,6 +149,10 @@ pub struct Stated {
     pub starts: Vec<([f64; 2], f64)>,
     /// Where the last element ends, where the file states it [m].
     pub end: Option<[f64; 2]>,
+    /// Heights the file states for its profile: (station, z) [m], in
+    /// station order. A vertical element that starts at one starts there,
+    /// and the misfit to the one at its end is taken up inside it.
+    pub heights: Vec<(f64, f64)>,
 }
 
 /// Largest mismatch between element ends and starts treated as contiguous,
@@ -513,10 +517,15 @@ impl Alignment {
             .all(|(p, d)| p[0].is_finite() && p[1].is_finite() && d.is_finite())
             && stated
                 .end
-                .is_none_or(|p| p[0].is_finite() && p[1].is_finite());
+                .is_none_or(|p| p[0].is_finite() && p[1].is_finite())
+            && stated
+                .heights
+                .iter()
+                .all(|(s, z)| s.is_finite() && z.is_finite())
+            && stated.heights.windows(2).all(|w| w[0].0 <= w[1].0);
         if !finite {
             return Err(AlignmentError::Setting(
-                "stated starts: expected finite points and directions".into(),
+                "stated starts: expected finite points, directions and heights, heights in station order".into(),
             ));
         }
         self.stated = Some(stated);

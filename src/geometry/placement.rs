@@ -21,13 +21,15 @@ pub fn smoothstep(xi: f64) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 
-/// The plan misfit of one horizontal element taken up inside it: the
-/// offset δ·w(ξ) added to the positions integrated from its stated start.
+/// The misfit of one element taken up inside it: the offset δ·w(ξ) added
+/// to the positions integrated from its stated start. A horizontal
+/// element's δ is in plan (x, y), a vertical element's in height (z); the
+/// same bounds hold for the gradient and C_V of a vertical one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Blend {
     /// δ: the next stated start (or stated end) minus the element's end as
-    /// integrated from its own stated start, (x, y) [m].
-    pub delta: [f64; 2],
+    /// integrated from its own stated start, (x, y, z) [m].
+    pub delta: [f64; 3],
     /// The element's first station [m].
     pub start: f64,
     /// The element's length in stations [m].
@@ -35,15 +37,15 @@ pub struct Blend {
 }
 
 impl Blend {
-    /// The offset at `station` [m] (z is not moved).
+    /// The offset at `station` [m].
     pub fn offset(&self, station: f64) -> Vector3<f64> {
         let w = smoothstep((station - self.start) / self.length);
-        Vector3::new(self.delta[0] * w, self.delta[1] * w, 0.0)
+        Vector3::from(self.delta) * w
     }
 
     /// |δ| [m].
     pub fn size(&self) -> f64 {
-        self.delta[0].hypot(self.delta[1])
+        Vector3::from(self.delta).norm()
     }
 
     /// The largest turn of the tangent [rad] and the largest curvature
@@ -54,6 +56,23 @@ impl Blend {
     }
 }
 
+/// The blends a segment's positions carry: its horizontal element's and
+/// its vertical element's, with the position at its start as integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Blends {
+    pub plan: Option<Blend>,
+    pub height: Option<Blend>,
+    pub raw_start: Vector3<f64>,
+}
+
+impl Blends {
+    /// The offset both blends add at `station` [m].
+    pub fn offset(&self, station: f64) -> Vector3<f64> {
+        let part = |b: &Option<Blend>| b.map_or(Vector3::zeros(), |b| b.offset(station));
+        part(&self.plan) + part(&self.height)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,7 +80,7 @@ mod tests {
     #[test]
     fn the_blend_closes_and_keeps_the_end_tangents() {
         let b = Blend {
-            delta: [3e-3, -4e-3],
+            delta: [3e-3, -4e-3, 0.0],
             start: 100.0,
             length: 50.0,
         };

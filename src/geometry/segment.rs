@@ -8,7 +8,7 @@ use super::frame::{normal_of, quaternion_components};
 use super::jet::Jet;
 use super::laws::{Cant, Horizontal, Vertical, VerticalState};
 use super::offset::FrameJet;
-use super::placement::Blend;
+use super::placement::{Blend, Blends};
 use super::quadrature::{gauss_legendre, sin_minus_x_cos, sinc};
 use super::quantities::{self, Angle, AngleMemo, CosMemo};
 use nalgebra::Vector3;
@@ -186,7 +186,7 @@ pub struct Segment {
     /// Stated placement's blend of the horizontal element the segment lies
     /// in, with the position at the start as integrated (before the blend):
     /// `position_start` is that plus the blend there.
-    blend: Option<(Blend, Vector3<f64>)>,
+    blend: Option<Blends>,
 }
 
 /// A segment of P1: C_H, θ and φ_t linear in the arc length. Its values
@@ -939,32 +939,45 @@ impl Segment {
     pub(crate) fn position_memo(&self, t: f64, memo: &mut NodeMemo) -> Vector3<f64> {
         match &self.blend {
             None => self.position_start + self.displacement_memo(0.0, t, self.psi_start, memo),
-            Some((b, raw)) => {
-                raw + self.displacement_memo(0.0, t, self.psi_start, memo)
+            Some(b) => {
+                b.raw_start
+                    + self.displacement_memo(0.0, t, self.psi_start, memo)
                     + b.offset(self.station_at(t))
             }
         }
     }
 
-    /// The blend of stated placement the segment's positions carry, if any.
-    pub fn blend(&self) -> Option<&Blend> {
-        self.blend.as_ref().map(|(b, _)| b)
+    /// The blends of stated placement the segment's positions carry: its
+    /// horizontal element's (in plan) and its vertical element's (in height).
+    pub fn blends(&self) -> [Option<&Blend>; 2] {
+        match &self.blend {
+            None => [None, None],
+            Some(b) => [b.plan.as_ref(), b.height.as_ref()],
+        }
     }
 
-    /// How much more the blend moves the track at `tb` than at `ta`
+    /// How much more the blends move the track at `tb` than at `ta`
     /// (`None` without a blend): what positions integrated from `ta` add.
     #[inline(always)]
     pub(crate) fn blend_between(&self, ta: f64, tb: f64) -> Option<Vector3<f64>> {
         self.blend
             .as_ref()
-            .map(|(b, _)| b.offset(self.station_at(tb)) - b.offset(self.station_at(ta)))
+            .map(|b| b.offset(self.station_at(tb)) - b.offset(self.station_at(ta)))
     }
 
-    /// Takes up `blend` in the segment's positions (stated placement).
-    pub(crate) fn set_blend(&mut self, blend: Blend) {
-        let raw = self.position_start;
-        self.position_start = raw + blend.offset(self.station_start);
-        self.blend = Some((blend, raw));
+    /// Takes up `plan` (its horizontal element's misfit) and `height` (its
+    /// vertical element's) in the segment's positions (stated placement).
+    pub(crate) fn set_blends(&mut self, plan: Option<Blend>, height: Option<Blend>) {
+        if plan.is_none() && height.is_none() {
+            return;
+        }
+        let blends = Blends {
+            plan,
+            height,
+            raw_start: self.position_start,
+        };
+        self.position_start = blends.raw_start + blends.offset(self.station_start);
+        self.blend = Some(blends);
     }
 
     /// The SPEC quantities at distance `t` from the start with heading `psi`,

@@ -3,41 +3,73 @@
 //! position are continuous at every joint (SPEC sections 2 and 6).
 
 use super::alignment::Stated;
-use super::alignment::{Alignment, Element, HorizontalLaw, TrackSettings};
+use super::alignment::{Alignment, Element, HorizontalLaw, TrackSettings, VerticalLaw};
 use super::laws::{Cant, Horizontal, Vertical};
 use super::placement::Blend;
 use super::segment::{Changed, Limit, Segment, State};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
+/// The height `stated` gives at `station`, if any.
+fn stated_height(stated: &Stated, station: f64) -> Option<f64> {
+    let i = stated
+        .heights
+        .partition_point(|(s, _)| *s < station - SAME_STATION * (1.0 + station.abs()));
+    stated
+        .heights
+        .get(i)
+        .filter(|(s, _)| same(*s, station))
+        .map(|(_, z)| *z)
+}
+
 /// Blends into each horizontal element of `h` the misfit between its end,
 /// as `segments` integrate it from its stated start, and the next stated
-/// start (or the stated end; none after the last element without one).
-fn take_up_misfits(segments: &mut [Segment], h: &[Element<HorizontalLaw>], stated: &Stated) {
-    let element_of = |seg: &Segment| covering(h, seg.station_start, seg.station_end);
+/// start (or the stated end; none after the last element without one), and
+/// into each vertical element of `v` the misfit between its end height and
+/// the height stated there (none where none is).
+fn take_up_misfits(
+    segments: &mut [Segment],
+    h: &[Element<HorizontalLaw>],
+    v: &[Element<VerticalLaw>],
+    stated: &Stated,
+) {
+    let horizontal_of = |seg: &Segment| covering(h, seg.station_start, seg.station_end);
+    let vertical_of = |seg: &Segment| covering(v, seg.station_start, seg.station_end);
     let mut ends = vec![None; h.len()];
+    let mut heights = vec![None; v.len()];
     for seg in segments.iter() {
-        ends[element_of(seg)] = Some(seg.position_at(seg.length()));
+        let end = seg.position_at(seg.length());
+        ends[horizontal_of(seg)] = Some(end);
+        heights[vertical_of(seg)] = Some(end[2]);
     }
-    let blends: Vec<Option<Blend>> = (0..h.len())
+    let plan: Vec<Option<Blend>> = (0..h.len())
         .map(|k| {
             let target = match stated.starts.get(k + 1) {
                 Some((p, _)) => Some(*p),
                 None => stated.end,
             }?;
             let end = ends[k]?;
-            let delta = [target[0] - end[0], target[1] - end[1]];
-            (delta != [0.0, 0.0]).then_some(Blend {
+            let delta = [target[0] - end[0], target[1] - end[1], 0.0];
+            (delta != [0.0; 3]).then_some(Blend {
                 delta,
                 start: h[k].start,
                 length: h[k].length(),
             })
         })
         .collect();
+    let height: Vec<Option<Blend>> = (0..v.len())
+        .map(|k| {
+            let delta = [0.0, 0.0, stated_height(stated, v[k].end)? - heights[k]?];
+            (delta[2] != 0.0).then_some(Blend {
+                delta,
+                start: v[k].start,
+                length: v[k].length(),
+            })
+        })
+        .collect();
     for seg in segments.iter_mut() {
-        if let Some(b) = blends[element_of(seg)] {
-            seg.set_blend(b);
-        }
+        let (a, b) = (plan[horizontal_of(seg)], height[vertical_of(seg)]);
+        seg.set_blends(a, b);
     }
 }
 
@@ -136,6 +168,11 @@ impl Track {
                     position[0] = point[0];
                     position[1] = point[1];
                 }
+                if index == 0 || changed.vertical {
+                    if let Some(z) = stated_height(stated, a) {
+                        position[2] = z;
+                    }
+                }
             }
             let segment = Segment::new(
                 index,
@@ -157,7 +194,7 @@ impl Track {
             segments.push(segment);
         }
         if let Some(stated) = stated {
-            take_up_misfits(&mut segments, h, stated);
+            take_up_misfits(&mut segments, h, v, stated);
         }
         Track { segments, settings }
     }

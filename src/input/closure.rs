@@ -80,7 +80,7 @@ impl Closure {
     /// [`crate::geometry::placement`]).
     pub fn blend_bounds(&self) -> [f64; 2] {
         crate::geometry::placement::Blend {
-            delta: [self.local[0], 0.0],
+            delta: [self.local[0], 0.0, 0.0],
             start: self.station - self.length,
             length: self.length,
         }
@@ -270,6 +270,118 @@ pub fn closure_report(
     (text, warnings)
 }
 
+/// The closure of one alignment's profile as a line for the terminal (none
+/// without stated heights), and a warning for each vertical segment whose
+/// stated start height lies more than `distance` [m] from the end of the one
+/// before, laid out from its own stated start (the misfit stated placement
+/// takes up inside it). Gradient kinks are listed, not warned about (`angle`
+/// is not used): each vertical segment keeps its stated gradient.
+pub fn profile_report(
+    label: &str,
+    closures: &[Closure],
+    distance: f64,
+    angle: f64,
+    placement: Placement,
+) -> (String, Vec<Warning>) {
+    let human = |x: f64| four_digits(Some(x));
+    let Some(taken) = closures
+        .iter()
+        .max_by(|a, b| a.local[0].total_cmp(&b.local[0]))
+    else {
+        return (String::new(), Vec::new());
+    };
+    let kink = closures
+        .iter()
+        .max_by(|a, b| a.local[1].abs().total_cmp(&b.local[1].abs()))
+        .expect("not empty");
+    let far = closures
+        .iter()
+        .max_by(|a, b| a.distance.total_cmp(&b.distance))
+        .expect("not empty");
+    let mut warnings = Vec::new();
+    let tolerance =
+        format!("tolerance {distance} m, {angle} rad: --closure-tolerance, --closure-angle");
+    // Heights only: a gradient kink is the file's own break of grade, which
+    // the profile keeps (each segment starts at its stated gradient).
+    let _ = angle;
+    for c in closures {
+        if c.local[0] > distance {
+            let misfit = format!("{} m and {} rad", human(c.local[0]), human(c.local[1]));
+            warnings.push(Warning {
+                kind: WarningKind::SegmentMisfit,
+                scope: Some(label.to_string()),
+                text: format!(
+                    "{label}: vertical segment {} ({}, station {} m) states a height and gradient {misfit} \
+                     from the end of vertical segment {} laid out from its own stated start{} ({tolerance})",
+                    c.segment,
+                    c.source,
+                    format_f64(c.station),
+                    c.segment - 1,
+                    match (c.is_end, placement) {
+                        (true, _) => "; a closing segment: checked, not placed",
+                        (false, Placement::Stated) => "; taken up inside that segment (stated placement)",
+                        (false, Placement::Integrated) => "",
+                    }
+                ),
+                worst: format!(
+                    "vertical segment {} ({}, station {} m), {misfit} ({tolerance})",
+                    c.segment,
+                    c.source,
+                    format_f64(c.station)
+                ),
+                size: c.local[0] / distance,
+            });
+        }
+    }
+    let placed = match placement {
+        Placement::Stated => "each vertical segment placed at its stated start height; ",
+        Placement::Integrated => "",
+    };
+    let turn = closures
+        .iter()
+        .filter(|c| !c.is_end)
+        .map(|c| 1.5 * c.local[0] / c.length)
+        .fold(0.0, f64::max);
+    let text = format!(
+        "profile of {label}: {}, {placed}largest height misfit {} m (vertical segment {} before {}), \
+         largest gradient kink {} rad (at {}); the blends change the gradient angle by up to {} rad, \
+         which θ leaves out; integrated from the first height the profile would pass {} m from them\n",
+        crate::report::counted(closures.len(), "stated height", "stated heights"),
+        human(taken.local[0]),
+        taken.segment - 1,
+        taken.source,
+        human(kink.local[1].abs()),
+        kink.source,
+        human(match placement {
+            Placement::Stated => turn,
+            Placement::Integrated => 0.0,
+        }),
+        human(far.distance),
+    );
+    (text, warnings)
+}
+
+/// The closure report of an alignment file's track `input` (labelled
+/// `label`): the horizontal one ([`closure_report`]) and, with stated
+/// placement, the profile's ([`profile_report`]) after it.
+pub fn alignment_report(
+    label: &str,
+    input: &crate::input::TrackInput,
+    distance: f64,
+    angle: f64,
+) -> (String, Vec<Warning>) {
+    let placement = input.settings.placement;
+    let (mut text, mut warnings) =
+        closure_report(label, &input.closures, distance, angle, placement);
+    if placement == Placement::Stated {
+        let (more, also) =
+            profile_report(label, &input.profile_closures, distance, angle, placement);
+        text.push_str(&more);
+        warnings.extend(also);
+    }
+    (text, warnings)
+}
+
 /// `rows`, each of `N` cells, as arrays.
 fn fixed<const N: usize>(rows: Vec<Vec<String>>) -> Vec<[String; N]> {
     rows.into_iter()
@@ -286,17 +398,12 @@ pub fn refuse_misfits(
     limits: (f64, f64),
 ) -> Result<(), crate::error::InputError> {
     for (input, a) in inputs.iter().zip(alignments) {
-        let (_, warnings) = closure_report(
-            &a.label(),
-            &input.closures,
-            limits.0,
-            limits.1,
-            input.settings.placement,
-        );
+        let (_, warnings) = alignment_report(&a.label(), input, limits.0, limits.1);
         if let Some(w) = warnings.first() {
             let line = input
                 .closures
                 .iter()
+                .chain(&input.profile_closures)
                 .find(|c| c.local[0] > limits.0 || c.local[1].abs() > limits.1)
                 .map_or(a.source.line(), |c| c.source.line());
             return Err(crate::error::InputError::new(

@@ -438,6 +438,10 @@ pub struct TrackInput {
     /// Of an alignment file: the misfit of every stated horizontal segment
     /// start after the first against the integrated track (empty otherwise).
     pub closures: Vec<closure::Closure>,
+    /// Of an IFC file: the misfit of every stated vertical segment start
+    /// after the first (height [m], gradient angle [rad]) against the
+    /// integrated profile ([`import::ImportedAlignment::profile_closure`]).
+    pub profile_closures: Vec<closure::Closure>,
 }
 
 impl TrackInput {
@@ -460,6 +464,7 @@ impl TrackInput {
             settings,
             alignment,
             closures: Vec::new(),
+            profile_closures: Vec::new(),
         })
     }
 

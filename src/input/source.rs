@@ -231,6 +231,7 @@ fn track_input(
         settings,
         alignment,
         closures: Vec::new(),
+        profile_closures: Vec::new(),
     })
 }
 

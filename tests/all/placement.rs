@@ -97,3 +97,68 @@ fn integrated_placement_passes_the_stated_points_as_far_as_the_misfits_add_up() 
     let integrated = Track::integrated(&input.alignment);
     assert_eq!(input.track(), integrated);
 }
+
+#[test]
+fn every_stated_start_height_of_the_ifc_samples_is_a_node_height() {
+    for name in REAL.iter().filter(|n| n.ends_with(".ifc")) {
+        for (a, input) in inputs(name, Placement::Stated) {
+            let track = input.track();
+            let nodes: Vec<_> = Mesh::new(&track, input.settings.spacing).iter().collect();
+            let (first, last) = a.stations();
+            for h in a.heights.iter().filter(|h| !h.closing) {
+                if h.station < first || h.station > last {
+                    continue;
+                }
+                let k = nodes.partition_point(|n| n.state.station < h.station - 1e-3);
+                let node = &nodes[k];
+                // Within the 1 mm a start may be moved to meet the element before.
+                assert!(
+                    (node.state.station - h.station).abs() < 1e-3,
+                    "{name}: {} vs {}",
+                    node.state.station,
+                    h.station
+                );
+                let d = (node.position[2] - h.height).abs();
+                assert!(d <= 1e-6, "{name} {}: {d} m at {}", a.label(), h.station);
+            }
+        }
+    }
+}
+
+#[test]
+fn strict_refuses_a_file_whose_segments_misfit_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = crate::util::trackprep()
+        .arg("build")
+        .arg(crate::util::data("import/two_alignments.xml"))
+        .arg("--strict")
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("two_alignments.xml:20:")
+            && err.contains("segment 2 (line 20, station 40 m) lies 0.05000 m")
+            && err.contains("(--strict)"),
+        "{err}"
+    );
+    assert!(crate::util::files_in(dir.path()).is_empty());
+    // Without --strict it builds, warns and the joint where the siding's
+    // second line starts carries the 5 cm its first line takes up.
+    let out = crate::util::trackprep()
+        .arg("build")
+        .arg(crate::util::data("import/two_alignments.xml"))
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let joints = crate::util::read(&dir.path().join("two_alignments.Siding.joints.csv"));
+    let row = joints.lines().nth(1).unwrap();
+    assert!(
+        row.ends_with(",40.0,horizontal,0.05000000000000071,0.0"),
+        "{row}"
+    );
+}

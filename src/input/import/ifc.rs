@@ -31,7 +31,7 @@
 //! - No IfcProject or IfcUnitAssignment: metre and radian.
 
 use super::step::{Attribute, StepFile};
-use super::{ImportedAlignment, ImportedFile, Source, Sources, StatedStart};
+use super::{ImportedAlignment, ImportedFile, Source, Sources, StatedHeight, StatedStart};
 use crate::error::{Error, InputError};
 use crate::geometry::alignment::{CantLaw, CantPivot, Element, HorizontalLaw, VerticalLaw};
 use crate::geometry::shape::Shape;
@@ -115,6 +115,10 @@ struct Ent<'a> {
     line: u64,
     column: u64,
 }
+
+/// A profile as read: its elements, the height at the first station, where
+/// each element is in the file and the start each segment states.
+type Profile = (Vec<Element<VerticalLaw>>, f64, Sources, Vec<StatedHeight>);
 
 impl Ent<'_> {
     fn source(&self) -> Source {
@@ -540,7 +544,8 @@ impl<'a> File<'a> {
         }
         if let Some(v) = vertical {
             let first = out.horizontal.first().map_or(0.0, |e| e.start);
-            let (elements, z, sources) = self.vertical(&v, units, first)?;
+            let (elements, z, sources, heights) = self.vertical(&v, units, first)?;
+            out.heights = heights;
             out.vertical = elements;
             out.vertical_sources = sources;
             out.origin[2] = z;
@@ -809,17 +814,14 @@ impl<'a> File<'a> {
         Ok(())
     }
 
-    /// The vertical elements and the height at station `first` (the
-    /// profile's start height carried back at its start gradient, as
-    /// [`super::ImportedAlignment::track_input`] fills a gap before it).
-    fn vertical(
-        &self,
-        layout: &Ent,
-        units: &Units,
-        first: f64,
-    ) -> Result<(Vec<Element<VerticalLaw>>, f64, Sources), Error> {
+    /// The vertical elements, the height at station `first` (the profile's
+    /// start height carried back at its start gradient, as
+    /// [`super::ImportedAlignment::track_input`] fills a gap before it),
+    /// where each element comes from and the height each segment states.
+    fn vertical(&self, layout: &Ent, units: &Units, first: f64) -> Result<Profile, Error> {
         let mut out = Vec::new();
         let mut sources = Vec::new();
+        let mut heights = Vec::new();
         let mut kinds = Vec::new();
         let mut z = None;
         for pair in self.segments(layout, "IFCALIGNMENTVERTICALSEGMENT") {
@@ -848,6 +850,14 @@ impl<'a> File<'a> {
             if z.is_none() {
                 z = Some(height - g0 * (start - first));
             }
+            // Every segment states its start height, a closing one (length 0) the end's.
+            heights.push(StatedHeight {
+                station: start,
+                height,
+                gradient: g0,
+                source: seg.source(),
+                closing: length == 0.0,
+            });
             let end = start + length;
             if length == 0.0 || end <= start {
                 continue;
@@ -896,7 +906,7 @@ impl<'a> File<'a> {
                 c_v_end: c1,
             };
         }
-        Ok((out, z.unwrap_or(0.0), sources))
+        Ok((out, z.unwrap_or(0.0), sources, heights))
     }
 
     /// The cant elements of `layout`, where each comes from, and the line

@@ -511,6 +511,8 @@ impl<'a, 'i> Reader<'a, 'i> {
             cant_pivot,
             starts,
             end: stated_end,
+            // The profile's heights follow from its PVIs: nothing to place.
+            heights: Vec::new(),
             vertical_sources,
             cant_sources,
         })

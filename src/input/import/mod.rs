@@ -43,6 +43,23 @@ pub struct StatedStart {
     pub source: Source,
 }
 
+/// A vertical segment's start as its file states it (IFC `StartHeight`,
+/// `StartGradient`), for stated placement of the profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatedHeight {
+    /// Station (horizontal distance along) of the segment's start [m].
+    pub station: f64,
+    /// Stated height [m].
+    pub height: f64,
+    /// Stated gradient (tan θ) [-].
+    pub gradient: f64,
+    /// The segment in the file.
+    pub source: Source,
+    /// Whether it is a zero-length (closing) segment: checked, not placed
+    /// (Huni Valley's states 0.15 m at the end of a profile flat at 0).
+    pub closing: bool,
+}
+
 /// One alignment of a file, in SI units (m, rad). Stations are distances
 /// along the horizontal projection (u), from the file's own start station.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,6 +97,10 @@ pub struct ImportedAlignment {
     /// Where the file states the last element ends (IFC's zero-length
     /// closing segment, LandXML's last End point), checked like a start.
     pub end: Option<StatedStart>,
+    /// The height and gradient each vertical segment states at its start
+    /// (IFC; empty for LandXML, whose profile heights follow from its PVIs),
+    /// in station order, zero-length segments included.
+    pub heights: Vec<StatedHeight>,
     /// The start station of each item of the file's profile (an IFC
     /// segment, a LandXML PVI or curve) and where it is, in station order:
     /// errors in a vertical element name the item it starts in.
@@ -119,6 +140,7 @@ impl ImportedAlignment {
             cant_pivot: None,
             starts: Vec::new(),
             end: None,
+            heights: Vec::new(),
             vertical_sources: Vec::new(),
             cant_sources: Vec::new(),
         }
@@ -216,12 +238,16 @@ impl ImportedAlignment {
         .map_err(|e| self.alignment_error(path, &e, &starts))?;
         let alignment = match settings.placement {
             Placement::Integrated => alignment,
-            Placement::Stated => alignment
-                .with_stated(Stated {
-                    starts: self.starts.iter().map(|s| (s.point, s.direction)).collect(),
-                    end: self.end.map(|s| s.point),
-                })
-                .map_err(|e| at(e.to_string()))?,
+            Placement::Stated => {
+                let heights = placed_heights(&self.heights, alignment.vertical());
+                alignment
+                    .with_stated(Stated {
+                        starts: self.starts.iter().map(|s| (s.point, s.direction)).collect(),
+                        end: self.end.map(|s| s.point),
+                        heights,
+                    })
+                    .map_err(|e| at(e.to_string()))?
+            }
         };
         validate::check_node_count(&alignment, settings.spacing).map_err(at)?;
         let mut input = TrackInput {
@@ -232,11 +258,14 @@ impl ImportedAlignment {
             settings,
             alignment,
             closures: Vec::new(),
+            profile_closures: Vec::new(),
         };
         // Against the one integrated curve, whatever the placement: the track
         // misfit is what integration adds up, the segment misfit what stated
         // placement takes up.
-        input.closures = self.closure(&crate::geometry::Track::integrated(&input.alignment));
+        let integrated = crate::geometry::Track::integrated(&input.alignment);
+        input.closures = self.closure(&integrated);
+        input.profile_closures = self.profile_closure(&integrated);
         Ok(input)
     }
 
@@ -313,6 +342,30 @@ impl ImportedAlignment {
             None => self.source.to_string(),
         }
     }
+}
+
+/// The stated heights of `heights` (closing segments left out) at the
+/// start of the element of `vertical` each begins, where [`cover`] moved
+/// that start by up to [`OVERHANG`] to meet the element before (UT_AWC_1
+/// starts #116 at 61.67185 m, 10 µm before #114 ends).
+fn placed_heights(heights: &[StatedHeight], vertical: &[Element<VerticalLaw>]) -> Vec<(f64, f64)> {
+    let mut placed = heights
+        .iter()
+        .filter(|h| !h.closing)
+        .map(|h| {
+            let k = vertical.partition_point(|e| e.start < h.station);
+            let near = [k.checked_sub(1), Some(k)]
+                .into_iter()
+                .flatten()
+                .filter_map(|i| vertical.get(i))
+                .map(|e| e.start)
+                .filter(|s| (s - h.station).abs() <= OVERHANG)
+                .min_by(|a, b| (a - h.station).abs().total_cmp(&(b - h.station).abs()));
+            (near.unwrap_or(h.station), h.height)
+        })
+        .collect::<Vec<_>>();
+    placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    placed
 }
 
 /// A vertical element cut to `[a, b]`: every vertical law is linear in
@@ -574,6 +627,56 @@ pub fn safe_name(name: &str) -> String {
 }
 
 impl ImportedAlignment {
+    /// The closure of every stated height after the first, against `track`
+    /// (built from this alignment, integrated): as [`Closure`]s whose
+    /// `distance` is the height misfit [m] to the track and `direction` the
+    /// stated gradient's angle minus the track's θ just before [rad], and
+    /// `local` the same against the vertical segment before alone, laid
+    /// out from its own stated start height.
+    pub fn profile_closure(&self, track: &crate::geometry::Track) -> Vec<Closure> {
+        let (first, last) = self.stations();
+        let tol = 1e-9 * last.abs().max(first.abs()).max(1.0);
+        let z = |station: f64| track.position_at(station)[2];
+        // θ just before `station`: the left-hand limit of the segment ending there.
+        let theta_before = |station: f64| {
+            let seg = track
+                .segments()
+                .iter()
+                .rev()
+                .find(|s| s.station_start < station - tol)
+                .unwrap_or(&track.segments()[0]);
+            let t = (station - seg.station_start).clamp(0.0, seg.length());
+            seg.state(t, crate::geometry::Limit::Left, track.settings().gravity)
+                .theta
+        };
+        let on_track: Vec<&StatedHeight> = self
+            .heights
+            .iter()
+            .filter(|h| h.station > first - tol && h.station < last + tol)
+            .collect();
+        on_track
+            .windows(2)
+            .enumerate()
+            .filter(|(_, pair)| pair[1].station > pair[0].station + tol)
+            .map(|(k, pair)| {
+                let (before, stated) = (pair[0], pair[1]);
+                let (za, zb) = (z(before.station), z(stated.station));
+                let theta = theta_before(stated.station);
+                let direction = stated.gradient.atan() - theta;
+                Closure {
+                    segment: k + 2,
+                    station: stated.station,
+                    source: stated.source,
+                    distance: (stated.height - zb).abs(),
+                    direction,
+                    local: [(stated.height - (before.height + zb - za)).abs(), direction],
+                    is_end: stated.closing,
+                    length: stated.station - before.station,
+                }
+            })
+            .collect()
+    }
+
     /// The closure of every horizontal segment after the first, against `track` (built from this alignment).
     pub fn closure(&self, track: &crate::geometry::Track) -> Vec<Closure> {
         let turn = |d: f64| d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
