@@ -345,6 +345,8 @@ pub enum WarningKind {
     SegmentMisfit,
     /// The small misfits of an alignment file's segments add up past the tolerance.
     MisfitsAddUp,
+    /// An alignment file's element contradicts itself; the reading built is named.
+    Contradiction,
 }
 
 impl WarningKind {
@@ -362,7 +364,9 @@ impl WarningKind {
                  before laid out from its own stated start; the worst: {worst} (--warnings all \
                  lists every segment)"
             ),
-            WarningKind::MisfitsAddUp => format!("{count} warnings; the worst: {worst}"),
+            WarningKind::MisfitsAddUp | WarningKind::Contradiction => {
+                format!("{count} warnings; the worst: {worst}")
+            }
         }
     }
 }

@@ -371,6 +371,13 @@ pub fn alignment_report(
     angle: f64,
 ) -> (String, Vec<Warning>) {
     let placement = input.settings.placement;
+    let notes = input.notes.iter().map(|(_, m)| Warning {
+        kind: WarningKind::Contradiction,
+        scope: Some(label.to_string()),
+        text: m.clone(),
+        worst: m.clone(),
+        size: 0.0,
+    });
     let (mut text, mut warnings) =
         closure_report(label, &input.closures, distance, angle, placement);
     if placement == Placement::Stated {
@@ -379,6 +386,7 @@ pub fn alignment_report(
         text.push_str(&more);
         warnings.extend(also);
     }
+    warnings.splice(0..0, notes);
     (text, warnings)
 }
 
@@ -399,6 +407,14 @@ pub fn refuse_misfits(
 ) -> Result<(), crate::error::InputError> {
     for (input, a) in inputs.iter().zip(alignments) {
         let (_, warnings) = alignment_report(&a.label(), input, limits.0, limits.1);
+        if let Some((line, m)) = input.notes.first() {
+            return Err(crate::error::InputError::new(
+                &input.path,
+                *line,
+                0,
+                format!("{m} (--strict)"),
+            ));
+        }
         if let Some(w) = warnings.first() {
             let line = input
                 .closures

@@ -442,6 +442,9 @@ pub struct TrackInput {
     /// after the first (height [m], gradient angle [rad]) against the
     /// integrated profile ([`import::ImportedAlignment::profile_closure`]).
     pub profile_closures: Vec<closure::Closure>,
+    /// Of an alignment file: where it contradicts itself and which reading
+    /// is built, with the line of the item ([`import::ImportedAlignment::notes`]).
+    pub notes: Vec<(u64, String)>,
 }
 
 impl TrackInput {
@@ -465,6 +468,7 @@ impl TrackInput {
             alignment,
             closures: Vec::new(),
             profile_closures: Vec::new(),
+            notes: Vec::new(),
         })
     }
 

@@ -165,14 +165,24 @@ fn a_biquadratic_parabola_closes_on_its_stated_end_as_the_polynomial_run_along_t
 }
 
 #[test]
-fn geoviite_simple_file_with_an_inconsistent_profile_is_refused() {
+fn geoviite_simple_file_with_an_inconsistent_profile_is_read_with_its_stated_lengths() {
     // The anonymised file keeps the CircCurve radius and length of curves
     // whose neighbouring PVIs were removed: they no longer fit the grades.
+    // Read with the stated length and grades (issue 29), and said so; the
+    // --strict refusal is tested in placement.rs.
     let name = "geoviite_testfile_simple.xml";
-    let Err(Error::Input(e)) = read(name) else {
-        panic!("expected an input error");
-    };
-    assert!(e.message.contains("CircCurve"), "{e}");
-    assert!(e.message.contains("444.07"), "{e}");
-    assert_eq!((e.line, e.column), (75, 11), "{e}");
+    let file = read(name).unwrap();
+    let notes = &file.alignments[0].notes;
+    let (source, text) = &notes[0];
+    assert!(
+        text.contains("CircCurve") && text.contains("444.07"),
+        "{text}"
+    );
+    assert_eq!(
+        *source,
+        trackprep::input::import::Source::Element {
+            line: 75,
+            column: 11
+        }
+    );
 }

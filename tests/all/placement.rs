@@ -57,7 +57,7 @@ fn fit(a: &ImportedAlignment, input: &TrackInput) -> (f64, f64) {
     (far, step)
 }
 
-const REAL: [&str; 9] = [
+const REAL: [&str; 10] = [
     "ifc/real/UT_AWC_1_no_geometry.ifc",
     "ifc/real/UT_AWC_2_no_geometry.ifc",
     "ifc/real/UT_AWC_3_no_geometry.ifc",
@@ -67,6 +67,7 @@ const REAL: [&str; 9] = [
     "ifc/real/Exit_Turnout_Huni_Valley_Station.ifc",
     "landxml/geoviite_clothoids_excerpt.xml",
     "landxml/geoviite_biquadratic_parabola_excerpt.xml",
+    "landxml/geoviite_testfile_simple.xml",
 ];
 
 #[test]
@@ -161,4 +162,49 @@ fn strict_refuses_a_file_whose_segments_misfit_and_writes_nothing() {
         row.ends_with(",40.0,horizontal,0.05000000000000071,0.0"),
         "{row}"
     );
+}
+
+#[test]
+fn a_circular_vertical_curve_whose_radius_disagrees_is_built_with_its_length_and_grades() {
+    // geoviite's testfile_simple.xml: R = 50000 m between grades 0 and
+    // 0.008882 would be 444.07 m long; the file says 258.842157 m.
+    let path = sample("landxml/geoviite_testfile_simple.xml");
+    let out = crate::util::trackprep()
+        .arg("build")
+        .arg(&path)
+        .arg("--out")
+        .arg(tempfile::tempdir().unwrap().path())
+        .args(["--warnings", "all"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`T1` (line 29): line 75: <CircCurve> of radius 50000 m")
+            && err.contains("its `length` is 258.842157 m: built with the stated length and grades (radius 29144 m"),
+        "{err}"
+    );
+    let (a, input) = inputs("landxml/geoviite_testfile_simple.xml", Placement::Stated)
+        .pop()
+        .unwrap();
+    // The arc runs 258.842157 m along the curve, tangent to both grades.
+    let v = input.alignment.vertical();
+    let arc = v.iter().find(|e| (e.start - 40.09).abs() < 0.01).unwrap();
+    let turn = 0.008882f64.atan();
+    let r = 258.842157 / turn;
+    assert!((arc.length() - r * (turn / 2.0).tan() * (1.0 + turn.cos())).abs() < 1e-3);
+    assert_eq!(a.notes.len(), 2);
+    // --strict refuses the file, at the curve's line.
+    let dir = tempfile::tempdir().unwrap();
+    let out = crate::util::trackprep()
+        .arg("build")
+        .arg(&path)
+        .arg("--strict")
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("geoviite_testfile_simple.xml:75:"));
+    assert!(crate::util::files_in(dir.path()).is_empty());
 }

@@ -71,6 +71,7 @@ pub fn read(path: &Path, text: &str) -> Result<ImportedFile, Error> {
     let r = Reader {
         path,
         lines: LineIndex::new(text),
+        notes: Default::default(),
     };
     let root = doc.root_element();
     if root.tag_name().name() != "LandXML" {
@@ -161,6 +162,9 @@ struct Reader<'a, 'i> {
     /// look-up counts from the start of the text each time, which made
     /// reading quadratic in the number of elements.
     lines: LineIndex<'i>,
+    /// What the alignment being read contradicts itself in, and which
+    /// reading is built (taken by [`ImportedAlignment::notes`]).
+    notes: std::cell::RefCell<Vec<(Source, String)>>,
 }
 
 impl<'a, 'i> Reader<'a, 'i> {
@@ -511,6 +515,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             cant_pivot,
             starts,
             end: stated_end,
+            notes: self.notes.take(),
             // The profile's heights follow from its PVIs: nothing to place.
             heights: Vec::new(),
             vertical_sources,
@@ -933,13 +938,28 @@ impl<'a, 'i> Reader<'a, 'i> {
             let arc = radius * turn;
             let tol = 1e-3 * l + 1e-3;
             if (arc - l).abs() > tol && (end - start - l).abs() > tol {
-                return Err(self.err(
-                    n,
+                // The stated length and grades are what the design tool drew:
+                // the circle tangent to both grades with that arc length.
+                let extent = end - start;
+                let r = l / turn;
+                let tangent = r * (turn / 2.0).tan();
+                let (start, end) = (station - tangent * t0.cos(), station + tangent * t1.cos());
+                self.notes.borrow_mut().push((
+                    self.source(n),
                     format!(
-                        "<CircCurve> of radius {radius} m between grades {g0:.6} and {g1:.6} is {arc:.4} m long (horizontally {:.4} m), but its `length` is {l} m: expected the radius and length to agree with the grades",
-                        end - start
+                        "<CircCurve> of radius {radius} m between grades {g0:.6} and {g1:.6} would be {arc:.4} m long (horizontally {:.4} m), but its `length` is {l} m: \
+                         built with the stated length and grades (radius {} m, stations {} … {} m), the radius not used",
+                        extent,
+                        crate::number::four_digits(Some(r)),
+                        crate::number::four_digits(Some(start)),
+                        crate::number::four_digits(Some(end)),
                     ),
                 ));
+                return Ok(vec![Element {
+                    start,
+                    end,
+                    law: VerticalLaw::Arc { start: t0, end: t1 },
+                }]);
             }
         }
         Ok(vec![Element {
@@ -1537,14 +1557,19 @@ mod tests {
                 &format!("<Profile><ProfAlign name=\"p\">\n{prof}\n</ProfAlign></Profile>"),
             )
         };
-        let e = input_err(&with("<PVI>0 1</PVI><CircCurve radius=\"1000\" length=\"50\">100 2</CircCurve><PVI>200 1</PVI>"));
+        // A CircCurve whose radius disagrees with its length and grades is
+        // built with the length and grades, and says so (issue 29).
+        let file = read_str(&with("<PVI>0 1</PVI><CircCurve radius=\"1000\" length=\"50\">100 2</CircCurve><PVI>200 1</PVI>")).unwrap();
+        let notes = &file.alignments[0].notes;
+        assert_eq!(notes.len(), 1);
+        assert_eq!(notes[0].0.line(), 6);
         assert!(
-            e.message
-                .contains("expected the radius and length to agree"),
+            notes[0]
+                .1
+                .contains("built with the stated length and grades (radius 2500 m"),
             "{}",
-            e.message
+            notes[0].1
         );
-        assert_eq!(e.line, 6);
         let e = input_err(&with("<PVI>0 1</PVI><PVI>abc 2</PVI>"));
         assert!(e.message.contains("station is `abc`"), "{}", e.message);
         let e = input_err(&with(

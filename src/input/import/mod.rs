@@ -97,6 +97,10 @@ pub struct ImportedAlignment {
     /// Where the file states the last element ends (IFC's zero-length
     /// closing segment, LandXML's last End point), checked like a start.
     pub end: Option<StatedStart>,
+    /// Where the file contradicts itself and which reading is built (a
+    /// LandXML `CircCurve` whose radius, length and grades disagree): warned
+    /// about as the closure is, refused with `--strict`.
+    pub notes: Vec<(Source, String)>,
     /// The height and gradient each vertical segment states at its start
     /// (IFC; empty for LandXML, whose profile heights follow from its PVIs),
     /// in station order, zero-length segments included.
@@ -140,6 +144,7 @@ impl ImportedAlignment {
             cant_pivot: None,
             starts: Vec::new(),
             end: None,
+            notes: Vec::new(),
             heights: Vec::new(),
             vertical_sources: Vec::new(),
             cant_sources: Vec::new(),
@@ -259,6 +264,7 @@ impl ImportedAlignment {
             alignment,
             closures: Vec::new(),
             profile_closures: Vec::new(),
+            notes: Vec::new(),
         };
         // Against the one integrated curve, whatever the placement: the track
         // misfit is what integration adds up, the segment misfit what stated
@@ -266,6 +272,11 @@ impl ImportedAlignment {
         let integrated = crate::geometry::Track::integrated(&input.alignment);
         input.closures = self.closure(&integrated);
         input.profile_closures = self.profile_closure(&integrated);
+        input.notes = self
+            .notes
+            .iter()
+            .map(|(s, m)| (s.line(), format!("{}: {s}: {m}", self.label())))
+            .collect();
         Ok(input)
     }
 
