@@ -198,9 +198,11 @@ pub enum JointColumn {
     Station,
     /// `changed`: which layouts change there (`horizontal`, `vertical`, `cant`, joined by `+`).
     Changed,
-    /// `closure_position` [m]: of an alignment file, the misfit of the stated start.
+    /// `closure_position` [m]: of an alignment file, the misfit of the stated
+    /// start (with stated placement, what the segment before takes up).
     ClosurePosition,
-    /// `closure_direction` [rad]: of an alignment file, the misfit of the stated direction.
+    /// `closure_direction` [rad]: of an alignment file, the misfit of the
+    /// stated direction (with stated placement, the kink at the joint).
     ClosureDirection,
 }
 
@@ -303,11 +305,15 @@ impl JointColumn {
             JointColumn::Changed => {
                 "which layouts change at the joint: horizontal, vertical, cant, joined by +".into()
             }
-            JointColumn::ClosurePosition => "of an alignment file: distance from the integrated \
-                track to the stated start of the horizontal segment starting here"
+            JointColumn::ClosurePosition => "of an alignment file: distance from the end of the \
+                track before, as placed, to the stated start of the horizontal segment starting \
+                here: with stated placement what the segment before takes up inside it, with \
+                integrated placement the distance from the one integrated curve"
                 .into(),
-            JointColumn::ClosureDirection => "of an alignment file: stated minus integrated \
-                direction at the start of the horizontal segment starting here"
+            JointColumn::ClosureDirection => "of an alignment file: stated direction of the \
+                horizontal segment starting here minus the direction of the track before, as \
+                placed: with stated placement the kink of the track at the joint (ψ right − left), \
+                with integrated placement the misfit to the one integrated curve"
                 .into(),
         }
     }
