@@ -248,10 +248,12 @@ fn build<'py>(
     let label = label.to_string();
     let name = name.to_string();
     // The work runs without the interpreter lock: other Python threads go on.
-    let built: Result<Vec<(TrackInput, BuiltColumns)>, Error> = py.detach(move || {
-        let inputs = match (path, text) {
+    // Per track: its input, its columns and, of an alignment file, the alignment's name.
+    type Built = (TrackInput, BuiltColumns, Option<String>);
+    let built: Result<Vec<Built>, Error> = py.detach(move || {
+        let (inputs, alignments) = match (path, text) {
             (Some(path), _) => {
-                trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?.0
+                trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?
             }
             (None, Some(text)) => {
                 if alignment.is_some() {
@@ -261,26 +263,34 @@ fn build<'py>(
                     )
                     .into());
                 }
-                vec![trackprep::input::read_table_text(
-                    Path::new(&label),
-                    &name,
-                    &text,
-                    &overrides,
-                )?]
+                let input =
+                    trackprep::input::read_table_text(Path::new(&label), &name, &text, &overrides)?;
+                (vec![input], Vec::new())
             }
             (None, None) => return Err(Error::Usage("build needs a path or a table".into())),
         };
         Ok(inputs
             .into_iter()
-            .map(|input| {
-                let columns = BuiltColumns::of(&input);
-                (input, columns)
+            .enumerate()
+            .map(|(k, input)| {
+                let mut columns = BuiltColumns::of(&input);
+                let alignment = alignments.get(k);
+                // The closure warnings `build` prints, at its default tolerances.
+                if let Some(a) = alignment {
+                    let (_, warnings) =
+                        trackprep::input::closure::alignment_report(&a.label(), &input, 1e-3, 1e-6);
+                    columns
+                        .warnings
+                        .extend(warnings.into_iter().map(|w| w.text));
+                }
+                let name = alignment.and_then(|a| a.name.clone());
+                (input, columns, name)
             })
             .collect())
     });
     let built = built.map_err(|e| track_error(py, e))?;
     let list = PyList::empty(py);
-    for (input, mut columns) in built {
+    for (input, mut columns, alignment) in built {
         let nodes = node_arrays(py, &mut columns)?;
         let joints = joint_arrays(py, &columns)?;
         let name = input.name.clone();
@@ -293,6 +303,7 @@ fn build<'py>(
             columns.warnings,
             nodes,
             joints,
+            alignment,
         ))?;
     }
     Ok(list)

@@ -147,9 +147,13 @@ def test_polars_frames_hold_the_same_values():
 def test_an_alignment_file_gives_one_track_per_alignment(tmp_path):
     path = DATA / "import" / "two_alignments.xml"
     built = trackprep.build(path)
-    assert list(built.alignments) == ["two_alignments.Main_line", "two_alignments.Siding"]
+    # Keyed by the names alignment= takes (issue 29).
+    assert list(built.alignments) == ["Main line", "Siding"]
+    assert built.alignments["Siding"].name == "two_alignments.Siding"
     with pytest.raises(trackprep.TrackError, match="2 alignments"):
         built.nodes
+    # The closure warning build prints: the siding's second line moved 5 cm.
+    assert any("lies 0.05000 m" in w for w in built.alignments["Siding"].warnings)
     one = trackprep.build(path, alignment="Siding")
     cli_build(path, tmp_path, "--alignment", "Siding")
     assert_frame_equals_csv(one.nodes, tmp_path / "two_alignments.nodes.csv")

@@ -68,14 +68,19 @@ class Track:
     Attributes:
         name: the output name (``table1`` for ``table1.toml``; one per
             alignment of an IFC or LandXML file).
+        alignment: of an IFC or LandXML file, the alignment's name in the
+            file (what ``alignment=`` takes), where it has one.
         segments: number of segments.
         length: track length [m].
         warnings: what the command line would print as warnings.
     """
 
-    def __init__(self, handle, name, segments, length, warnings, node_columns, joint_columns):
+    def __init__(
+        self, handle, name, segments, length, warnings, node_columns, joint_columns, alignment=None
+    ):
         self._handle = handle
         self.name: str = name
+        self.alignment: Optional[str] = alignment
         self.segments: int = segments
         self.length: float = length
         self.warnings: List[str] = list(warnings)
@@ -192,8 +197,14 @@ class Build:
     def __init__(self, tracks: List[Track], source: str):
         self._tracks = tracks
         self._source = source
-        #: The tracks by output name, in file order.
-        self.alignments: Dict[str, Track] = {t.name: t for t in tracks}
+        #: The tracks in file order, by the alignment's name in the file (what
+        #: ``alignment=`` takes); by output name where an alignment has no
+        #: name or shares it with another, and for a segment table.
+        names = [t.alignment for t in tracks]
+        self.alignments: Dict[str, Track] = {
+            (t.alignment if t.alignment is not None and names.count(t.alignment) == 1 else t.name): t
+            for t in tracks
+        }
 
     def __repr__(self) -> str:
         names = ", ".join(self.alignments)
@@ -281,7 +292,7 @@ def build(
         cant_base: cant base B [m] (``--cant-base``).
         gravity: g [m/s²] (``--gravity``).
         bank_formula: ``"asin"`` or ``"atan"`` (``--bank-formula``).
-        bank_interpolation: ``"angle"`` or ``"cant"`` (``--bank-interpolation``).
+        bank_interpolation: ``"angle"``, ``"cant"`` or ``"ifcopenshell"`` (``--bank-interpolation``).
         stationing: ``"arc"`` or ``"horizontal"`` (``--stationing``).
         alignment: of an IFC or LandXML file, build only this alignment.
         cant_pivot: the line the track is canted about, ``"centreline"``,

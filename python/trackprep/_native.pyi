@@ -33,7 +33,7 @@ def build(
     alignment: Optional[str] = None,
     cant_pivot: Optional[str] = None,
     placement: Optional[str] = None,
-) -> list[tuple[TrackHandle, str, int, float, list[str], list[tuple[str, _Column]], list[tuple[str, _Column]]]]: ...
+) -> list[tuple[TrackHandle, str, int, float, list[str], list[tuple[str, _Column]], list[tuple[str, _Column]], Optional[str]]]: ...
 def write(
     tracks: Sequence[TrackHandle],
     out_dir: _Path,

@@ -29,6 +29,10 @@ crate::named::named_enum! {
         Angle => "angle",
         /// e = e_start + Δe·g(ξ) and φ_t = asin(e/B) (or atan): the cant itself follows the shape.
         Cant => "cant",
+        /// IfcOpenShell's rule (Bonsai's frames): inside a transition φ_t is linear in the
+        /// deviating elevation between the end angles asin(e/B); the deviating elevation
+        /// follows the shape, so φ_t = φ_t,start + Δφ_t·g(ξ), as `angle` does.
+        IfcOpenShell => "ifcopenshell",
     }
 }
 

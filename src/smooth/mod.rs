@@ -339,7 +339,8 @@ pub fn smooth(input: &TrackInput, options: &Options) -> Result<Smoothed, Error> 
                     // e = B sin φ_t with φ_t linear (angle interpolation): e'' = −B sin φ φ'²; a linear e has none.
                     match settings.bank_interpolation {
                         crate::input::BankInterpolation::Cant => 0.0,
-                        crate::input::BankInterpolation::Angle => {
+                        crate::input::BankInterpolation::Angle
+                        | crate::input::BankInterpolation::IfcOpenShell => {
                             let e = seg.cant_at(t);
                             let rate = seg.cant_rate_at(t);
                             let b2 = settings.cant_base * settings.cant_base;

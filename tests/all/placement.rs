@@ -208,3 +208,59 @@ fn a_circular_vertical_curve_whose_radius_disagrees_is_built_with_its_length_and
     assert!(String::from_utf8_lossy(&out.stderr).contains("geoviite_testfile_simple.xml:75:"));
     assert!(crate::util::files_in(dir.path()).is_empty());
 }
+
+#[test]
+fn the_ifcopenshell_bank_rule_takes_the_angle_along_the_shape_between_the_end_angles() {
+    // buildingSMART TS6: a Bloss cant ramp over 100 m. By default the cant e
+    // follows the shape and φ_t = asin(e/B); IfcOpenShell interpolates φ_t
+    // linearly in the deviating elevation (which follows the shape) between
+    // the end angles: φ_t = φ0 + (φ1 − φ0)·g(ξ).
+    let name =
+        "ifc/IFC-OriginalFiles/CantAlignment/TS6_Bloss_100.0_-1000_-300_-0.03_-0.1_1_Meter.ifc";
+    let path = sample(name);
+    let file = read_file(&path, FileKind::Ifc).unwrap();
+    let a = &file.alignments[0];
+    let build = |rule: Option<trackprep::input::BankInterpolation>| {
+        let input = a
+            .track_input(
+                &path,
+                "t",
+                &SettingsOverride {
+                    bank_interpolation: rule,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        let track = input.track();
+        let nodes: Vec<_> = Mesh::new(&track, 1.0).iter().collect();
+        (input.settings.cant_base, nodes)
+    };
+    let (b, default) = build(None);
+    let (_, ifc) = build(Some(trackprep::input::BankInterpolation::IfcOpenShell));
+    let ramp = a.cant.iter().find(|e| e.law.start != e.law.end).unwrap();
+    let (phi0, phi1) = ((ramp.law.start / b).asin(), (ramp.law.end / b).asin());
+    let mut largest: f64 = 0.0;
+    for (d, i) in default.iter().zip(&ifc) {
+        let u = d.state.station;
+        if u < ramp.start || u > ramp.end {
+            assert_eq!(
+                d.state.phi_linear, i.state.phi_linear,
+                "outside the ramp, at {u}"
+            );
+            continue;
+        }
+        let g = ramp.law.shape.value((u - ramp.start) / ramp.length());
+        let e = ramp.law.start + (ramp.law.end - ramp.law.start) * g;
+        assert!(
+            (d.state.phi_linear - (e / b).asin()).abs() < 1e-12,
+            "cant rule at {u}"
+        );
+        assert!(
+            (i.state.phi_linear - (phi0 + (phi1 - phi0) * g)).abs() < 1e-12,
+            "IfcOpenShell rule at {u}"
+        );
+        largest = largest.max((d.state.phi_linear - i.state.phi_linear).abs());
+    }
+    // The two differ inside the ramp by up to 1.19e-5 rad for this cant.
+    assert!((1.1e-5..1.3e-5).contains(&largest), "{largest:e}");
+}

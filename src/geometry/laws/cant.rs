@@ -48,7 +48,11 @@ impl Cant {
         if self.law.polynomial.is_some() {
             return false;
         }
-        (self.law.shape == Shape::Linear && self.interpolation == BankInterpolation::Angle)
+        (self.law.shape == Shape::Linear
+            && matches!(
+                self.interpolation,
+                BankInterpolation::Angle | BankInterpolation::IfcOpenShell
+            ))
             || self.law.start == self.law.end
     }
 
@@ -61,7 +65,7 @@ impl Cant {
         match self.interpolation {
             BankInterpolation::Cant => self.law.shape.blend(self.law.start, self.law.end, x),
             // e follows from the interpolated angle: sin φ_t = e/B (or tan).
-            BankInterpolation::Angle => {
+            BankInterpolation::Angle | BankInterpolation::IfcOpenShell => {
                 let phi = self.law.shape.blend(self.phi[0], self.phi[1], x);
                 match self.formula {
                     BankFormula::Asin => self.base * phi.sin(),
@@ -82,7 +86,7 @@ impl Cant {
             BankInterpolation::Cant => {
                 (self.law.end - self.law.start) * shape.slope(x) / self.length()
             }
-            BankInterpolation::Angle => {
+            BankInterpolation::Angle | BankInterpolation::IfcOpenShell => {
                 let (phi, rate) = self.bank(station);
                 match self.formula {
                     BankFormula::Asin => self.base * phi.cos() * rate,
@@ -117,7 +121,7 @@ impl Cant {
         }
         let shape = self.law.shape;
         match self.interpolation {
-            BankInterpolation::Angle => (
+            BankInterpolation::Angle | BankInterpolation::IfcOpenShell => (
                 shape.blend(self.phi[0], self.phi[1], x),
                 (self.phi[1] - self.phi[0]) * shape.slope(x) / self.length(),
             ),
@@ -162,7 +166,9 @@ impl Cant {
             )
         };
         match self.interpolation {
-            BankInterpolation::Angle => blend(self.phi[0], self.phi[1]),
+            BankInterpolation::Angle | BankInterpolation::IfcOpenShell => {
+                blend(self.phi[0], self.phi[1])
+            }
             BankInterpolation::Cant => of_cant(blend(self.law.start, self.law.end)),
         }
     }
