@@ -385,6 +385,38 @@ pub fn alignment_report(
             profile_report(label, &input.profile_closures, distance, angle, placement);
         text.push_str(&more);
         warnings.extend(also);
+        if let Some(worst) = input
+            .cant_closures
+            .iter()
+            .max_by(|a, b| a.local[0].total_cmp(&b.local[0]))
+        {
+            let human = |x: f64| four_digits(Some(x));
+            text.push_str(&format!(
+                "cant of {label}: {}, largest jump of e {} m (at cant segment {}, {}, station {} m), kept: each segment keeps its stated cant\n",
+                crate::report::counted(input.cant_closures.len(), "cant joint", "cant joints"),
+                human(worst.local[0]),
+                worst.segment,
+                worst.source,
+                format_f64(worst.station),
+            ));
+            for c in input.cant_closures.iter().filter(|c| c.local[0] > distance) {
+                let text = format!(
+                    "{label}: cant segment {} ({}, station {} m) starts {} m of cant away from the end of the one before: the cant jumps there ({tolerance})",
+                    c.segment,
+                    c.source,
+                    format_f64(c.station),
+                    human(c.local[0]),
+                    tolerance = format!("tolerance {distance} m: --closure-tolerance"),
+                );
+                warnings.push(Warning {
+                    kind: WarningKind::Contradiction,
+                    scope: Some(label.to_string()),
+                    worst: text.clone(),
+                    text,
+                    size: c.local[0] / distance,
+                });
+            }
+        }
     }
     warnings.splice(0..0, notes);
     (text, warnings)

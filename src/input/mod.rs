@@ -442,6 +442,10 @@ pub struct TrackInput {
     /// after the first (height [m], gradient angle [rad]) against the
     /// integrated profile ([`import::ImportedAlignment::profile_closure`]).
     pub profile_closures: Vec<closure::Closure>,
+    /// Of an alignment file: the jump of the cant e [m] where each cant
+    /// element starts, against the end of the one before
+    /// ([`import::ImportedAlignment::cant_closure`]).
+    pub cant_closures: Vec<closure::Closure>,
     /// Of an alignment file: where it contradicts itself and which reading
     /// is built, with the line of the item ([`import::ImportedAlignment::notes`]).
     pub notes: Vec<(u64, String)>,
@@ -468,6 +472,7 @@ impl TrackInput {
             alignment,
             closures: Vec::new(),
             profile_closures: Vec::new(),
+            cant_closures: Vec::new(),
             notes: Vec::new(),
         })
     }

@@ -232,6 +232,7 @@ fn track_input(
         alignment,
         closures: Vec::new(),
         profile_closures: Vec::new(),
+        cant_closures: Vec::new(),
         notes: Vec::new(),
     })
 }

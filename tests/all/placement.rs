@@ -264,3 +264,28 @@ fn the_ifcopenshell_bank_rule_takes_the_angle_along_the_shape_between_the_end_an
     // The two differ inside the ramp by up to 1.19e-5 rad for this cant.
     assert!((1.1e-5..1.3e-5).contains(&largest), "{largest:e}");
 }
+
+#[test]
+fn cant_jumps_between_stated_segments_are_reported_and_warned() {
+    // SBB UT_AWC_1: #164 is typed CONSTANTCANT (its end values, 0, are not
+    // read) but ramps ±0.063 m to 0 in its end values: the cant holds
+    // 0.126 m and jumps to 0 where #166 starts.
+    let (a, input) = inputs("ifc/real/UT_AWC_1_no_geometry.ifc", Placement::Stated)
+        .pop()
+        .unwrap();
+    let jump = input
+        .cant_closures
+        .iter()
+        .find(|c| c.source.to_string() == "#166")
+        .unwrap();
+    assert!((jump.local[0] - 0.126).abs() < 1e-12, "{jump:?}");
+    let (text, warnings) =
+        trackprep::input::closure::alignment_report(&a.label(), &input, 1e-3, 1e-6);
+    assert!(
+        text.contains("cant of #110: 23 cant joints, largest jump of e 0.1260 m"),
+        "{text}"
+    );
+    assert!(warnings.iter().any(|w| w
+        .text
+        .contains("cant segment 6 (#166, station 818.91387 m) starts 0.1260 m")));
+}

@@ -264,6 +264,7 @@ impl ImportedAlignment {
             alignment,
             closures: Vec::new(),
             profile_closures: Vec::new(),
+            cant_closures: Vec::new(),
             notes: Vec::new(),
         };
         // Against the one integrated curve, whatever the placement: the track
@@ -272,6 +273,7 @@ impl ImportedAlignment {
         let integrated = crate::geometry::Track::integrated(&input.alignment);
         input.closures = self.closure(&integrated);
         input.profile_closures = self.profile_closure(&integrated);
+        input.cant_closures = self.cant_closure();
         input.notes = self
             .notes
             .iter()
@@ -638,6 +640,38 @@ pub fn safe_name(name: &str) -> String {
 }
 
 impl ImportedAlignment {
+    /// Where each cant element starts against the end of the one before it
+    /// (contiguous ones only): as [`Closure`]s whose `distance` and
+    /// `local[0]` are the jump |Δe| of the cant [m] (each element keeps its
+    /// stated values, so the jump stays in the track) and whose angles are 0.
+    pub fn cant_closure(&self) -> Vec<Closure> {
+        let source_at = |station: f64| {
+            let k = self
+                .cant_sources
+                .partition_point(|(s, _)| *s <= station + 1e-9);
+            k.checked_sub(1)
+                .map_or(self.source, |k| self.cant_sources[k].1)
+        };
+        self.cant
+            .windows(2)
+            .enumerate()
+            .filter(|(_, w)| (w[1].start - w[0].end).abs() <= OVERHANG)
+            .map(|(k, w)| {
+                let jump = (w[1].law.start - w[0].law.end).abs();
+                Closure {
+                    segment: k + 2,
+                    station: w[1].start,
+                    source: source_at(w[1].start),
+                    distance: jump,
+                    direction: 0.0,
+                    local: [jump, 0.0],
+                    is_end: false,
+                    length: w[0].length(),
+                }
+            })
+            .collect()
+    }
+
     /// The closure of every stated height after the first, against `track`
     /// (built from this alignment, integrated): as [`Closure`]s whose
     /// `distance` is the height misfit [m] to the track and `direction` the
