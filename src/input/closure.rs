@@ -401,12 +401,11 @@ pub fn alignment_report(
             ));
             for c in input.cant_closures.iter().filter(|c| c.local[0] > distance) {
                 let text = format!(
-                    "{label}: cant segment {} ({}, station {} m) starts {} m of cant away from the end of the one before: the cant jumps there ({tolerance})",
+                    "{label}: cant segment {} ({}, station {} m) starts {} m of cant away from the end of the one before: the cant jumps there (tolerance {distance} m: --closure-tolerance)",
                     c.segment,
                     c.source,
                     format_f64(c.station),
                     human(c.local[0]),
-                    tolerance = format!("tolerance {distance} m: --closure-tolerance"),
                 );
                 warnings.push(Warning {
                     kind: WarningKind::Contradiction,
