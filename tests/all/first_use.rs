@@ -505,6 +505,9 @@ fn repeated_warnings_make_one_line_per_kind_and_all_lists_them() {
             .arg(&ifc)
             .arg("-o")
             .arg(dir.path())
+            // One integrated curve, as before issue 29: stated placement adds
+            // the file's cant jumps (tests/all/placement.rs).
+            .args(["--placement", "integrated"])
             .args(extra)
             .output()
             .unwrap();
