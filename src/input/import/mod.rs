@@ -684,12 +684,9 @@ impl ImportedAlignment {
         let z = |station: f64| track.position_at(station)[2];
         // θ just before `station`: the left-hand limit of the segment ending there.
         let theta_before = |station: f64| {
-            let seg = track
-                .segments()
-                .iter()
-                .rev()
-                .find(|s| s.station_start < station - tol)
-                .unwrap_or(&track.segments()[0]);
+            let segments = track.segments();
+            let k = segments.partition_point(|s| s.station_start < station - tol);
+            let seg = &segments[k.saturating_sub(1)];
             let t = (station - seg.station_start).clamp(0.0, seg.length());
             seg.state(t, crate::geometry::Limit::Left, track.settings().gravity)
                 .theta
