@@ -83,9 +83,10 @@ def cli_build(path, out, *options):
 def test_nodes_and_joints_equal_the_cli_csv_bit_for_bit(path, tmp_path):
     cli_build(path, tmp_path)
     built = trackprep.build(path)
-    for name, track in built.alignments.items():
-        assert_frame_equals_csv(track.nodes, tmp_path / f"{name}.nodes.csv")
-        assert_frame_equals_csv(track.joints, tmp_path / f"{name}.joints.csv")
+    # Keyed by the alignment's name; the files by the output name.
+    for track in built.alignments.values():
+        assert_frame_equals_csv(track.nodes, tmp_path / f"{track.name}.nodes.csv")
+        assert_frame_equals_csv(track.joints, tmp_path / f"{track.name}.joints.csv")
 
 
 def test_irregularities_equal_the_cli_csv_bit_for_bit(tmp_path):
