@@ -299,7 +299,10 @@ pub fn rail_joint(track: &Track, k: usize, canting: &Canting) -> Option<RailJoin
     }
     let (a, b) = (&segments[k - 1], &segments[k]);
     let r = b.position_start;
-    let left = rails_at(a, a.length(), b.psi_start, r, canting, Limit::Left);
+    // The heading the segment before ends with: the same as b's start on one
+    // integrated curve, the kink before it where stated placement starts b
+    // in its stated direction.
+    let left = rails_at(a, a.length(), a.psi_at(a.length()), r, canting, Limit::Left);
     let right = rails_at(b, 0.0, b.psi_start, r, canting, Limit::Right);
     let per = |f: &dyn Fn(&RailPoint, &RailPoint) -> f64| [0, 1].map(|i| f(&left[i], &right[i]));
     Some(RailJoint {
