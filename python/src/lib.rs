@@ -229,7 +229,7 @@ fn joint_arrays<'py>(py: Python<'py>, built: &BuiltColumns) -> PyResult<Bound<'p
 #[pyfunction]
 #[pyo3(signature = (path=None, text=None, label="DataFrame", name="dataframe", spacing=None,
     cant_base=None, gravity=None, bank_formula=None, bank_interpolation=None,
-    stationing=None, alignment=None, cant_pivot=None, irregularities=None,
+    stationing=None, alignment=None, cant_pivot=None, placement=None, irregularities=None,
     irregularities_text=None, irregularities_layout=None))]
 #[allow(clippy::too_many_arguments)]
 fn build<'py>(
@@ -246,6 +246,7 @@ fn build<'py>(
     stationing: Option<&str>,
     alignment: Option<String>,
     cant_pivot: Option<&str>,
+    placement: Option<&str>,
     irregularities: Option<PathBuf>,
     irregularities_text: Option<String>,
     irregularities_layout: Option<PathBuf>,
@@ -258,12 +259,14 @@ fn build<'py>(
         bank_interpolation: choice(py, "bank_interpolation", bank_interpolation)?,
         stationing: choice(py, "stationing", stationing)?,
         cant_pivot: choice(py, "cant_pivot", cant_pivot)?,
+        placement: choice(py, "placement", placement)?,
     };
     let label = label.to_string();
     let name = name.to_string();
     // The work runs without the interpreter lock: other Python threads go on.
+    // Per track: its input, its columns and, of an alignment file, the alignment's name.
     type Built = (
-        Vec<(TrackInput, BuiltColumns)>,
+        Vec<(TrackInput, BuiltColumns, Option<String>)>,
         Option<std::sync::Arc<trackprep::irregularities::Series>>,
     );
     let built: Result<Built, Error> = py.detach(move || {
@@ -281,9 +284,9 @@ fn build<'py>(
             (Some(path), None) => Some(read(&path, &layout)?),
             (None, None) => None,
         };
-        let inputs = match (path, text) {
+        let (inputs, alignments) = match (path, text) {
             (Some(path), _) => {
-                trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?.0
+                trackprep::input::read_tracks(&path, &overrides, alignment.as_deref())?
             }
             (None, Some(text)) => {
                 if alignment.is_some() {
@@ -293,12 +296,9 @@ fn build<'py>(
                     )
                     .into());
                 }
-                vec![trackprep::input::read_table_text(
-                    Path::new(&label),
-                    &name,
-                    &text,
-                    &overrides,
-                )?]
+                let input =
+                    trackprep::input::read_table_text(Path::new(&label), &name, &text, &overrides)?;
+                (vec![input], Vec::new())
             }
             (None, None) => return Err(Error::Usage("build needs a path or a table".into())),
         };
@@ -310,16 +310,27 @@ fn build<'py>(
         }
         let built = inputs
             .into_iter()
-            .map(|input| {
-                let columns = BuiltColumns::of(&input);
-                (input, columns)
+            .enumerate()
+            .map(|(k, input)| {
+                let mut columns = BuiltColumns::of(&input);
+                let alignment = alignments.get(k);
+                // The closure warnings `build` prints, at its default tolerances.
+                if let Some(a) = alignment {
+                    let (_, warnings) =
+                        trackprep::input::closure::alignment_report(&a.label(), &input, 1e-3, 1e-6);
+                    columns
+                        .warnings
+                        .extend(warnings.into_iter().map(|w| w.text));
+                }
+                let name = alignment.and_then(|a| a.name.clone());
+                (input, columns, name)
             })
             .collect();
         Ok((built, measured.map(|m| std::sync::Arc::new(m.series))))
     });
     let (built, series) = built.map_err(|e| track_error(py, e))?;
     let list = PyList::empty(py);
-    for (input, mut columns) in built {
+    for (input, mut columns, alignment) in built {
         let nodes = node_arrays(py, &mut columns)?;
         let joints = joint_arrays(py, &columns)?;
         let name = input.name.clone();
@@ -338,6 +349,7 @@ fn build<'py>(
             columns.warnings,
             nodes,
             joints,
+            alignment,
         ))?;
     }
     Ok(list)

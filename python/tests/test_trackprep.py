@@ -83,9 +83,10 @@ def cli_build(path, out, *options):
 def test_nodes_and_joints_equal_the_cli_csv_bit_for_bit(path, tmp_path):
     cli_build(path, tmp_path)
     built = trackprep.build(path)
-    for name, track in built.alignments.items():
-        assert_frame_equals_csv(track.nodes, tmp_path / f"{name}.nodes.csv")
-        assert_frame_equals_csv(track.joints, tmp_path / f"{name}.joints.csv")
+    # Keyed by the alignment's name; the files by the output name.
+    for track in built.alignments.values():
+        assert_frame_equals_csv(track.nodes, tmp_path / f"{track.name}.nodes.csv")
+        assert_frame_equals_csv(track.joints, tmp_path / f"{track.name}.joints.csv")
 
 
 def test_irregularities_equal_the_cli_csv_bit_for_bit(tmp_path):
@@ -147,9 +148,13 @@ def test_polars_frames_hold_the_same_values():
 def test_an_alignment_file_gives_one_track_per_alignment(tmp_path):
     path = DATA / "import" / "two_alignments.xml"
     built = trackprep.build(path)
-    assert list(built.alignments) == ["two_alignments.Main_line", "two_alignments.Siding"]
+    # Keyed by the names alignment= takes (issue 29).
+    assert list(built.alignments) == ["Main line", "Siding"]
+    assert built.alignments["Siding"].name == "two_alignments.Siding"
     with pytest.raises(trackprep.TrackError, match="2 alignments"):
         built.nodes
+    # The closure warning build prints: the siding's second line moved 5 cm.
+    assert any("lies 0.05000 m" in w for w in built.alignments["Siding"].warnings)
     one = trackprep.build(path, alignment="Siding")
     cli_build(path, tmp_path, "--alignment", "Siding")
     assert_frame_equals_csv(one.nodes, tmp_path / "two_alignments.nodes.csv")

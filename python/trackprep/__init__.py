@@ -68,14 +68,19 @@ class Track:
     Attributes:
         name: the output name (``table1`` for ``table1.toml``; one per
             alignment of an IFC or LandXML file).
+        alignment: of an IFC or LandXML file, the alignment's name in the
+            file (what ``alignment=`` takes), where it has one.
         segments: number of segments.
         length: track length [m].
         warnings: what the command line would print as warnings.
     """
 
-    def __init__(self, handle, name, segments, length, warnings, node_columns, joint_columns):
+    def __init__(
+        self, handle, name, segments, length, warnings, node_columns, joint_columns, alignment=None
+    ):
         self._handle = handle
         self.name: str = name
+        self.alignment: Optional[str] = alignment
         self.segments: int = segments
         self.length: float = length
         self.warnings: List[str] = list(warnings)
@@ -192,8 +197,14 @@ class Build:
     def __init__(self, tracks: List[Track], source: str):
         self._tracks = tracks
         self._source = source
-        #: The tracks by output name, in file order.
-        self.alignments: Dict[str, Track] = {t.name: t for t in tracks}
+        #: The tracks in file order, by the alignment's name in the file (what
+        #: ``alignment=`` takes); by output name where an alignment has no
+        #: name or shares it with another, and for a segment table.
+        names = [t.alignment for t in tracks]
+        self.alignments: Dict[str, Track] = {
+            (t.alignment if t.alignment is not None and names.count(t.alignment) == 1 else t.name): t
+            for t in tracks
+        }
 
     def __repr__(self) -> str:
         names = ", ".join(self.alignments)
@@ -267,6 +278,7 @@ def build(
     stationing: Optional[str] = None,
     alignment: Optional[str] = None,
     cant_pivot: Optional[str] = None,
+    placement: Optional[str] = None,
     irregularities: Optional[Source] = None,
     irregularities_layout: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Build:
@@ -282,12 +294,15 @@ def build(
         cant_base: cant base B [m] (``--cant-base``).
         gravity: g [m/s²] (``--gravity``).
         bank_formula: ``"asin"`` or ``"atan"`` (``--bank-formula``).
-        bank_interpolation: ``"angle"`` or ``"cant"`` (``--bank-interpolation``).
+        bank_interpolation: ``"angle"``, ``"cant"`` or ``"ifcopenshell"`` (``--bank-interpolation``).
         stationing: ``"arc"`` or ``"horizontal"`` (``--stationing``).
         alignment: of an IFC or LandXML file, build only this alignment.
         cant_pivot: the line the track is canted about, ``"centreline"``,
             ``"low_rail"``, ``"high_rail"``, ``"left_rail"`` or
             ``"right_rail"`` (``--cant-pivot``; SPEC section 7).
+        placement: of an IFC or LandXML file, ``"stated"`` (the default:
+            each element from its own stated start) or ``"integrated"``
+            (one curve from the first point) (``--placement``; docs/import.md).
         irregularities: irregularities the rails carry (``build
             --irregularities FILE --rails``): a path to a series by station, or
             a pandas or polars DataFrame with its columns (``station`` and the
@@ -315,6 +330,7 @@ def build(
         stationing=stationing,
         alignment=alignment,
         cant_pivot=cant_pivot,
+        placement=placement,
     )
     if irregularities is not None:
         irregular_text = table_csv(irregularities)

@@ -32,10 +32,11 @@ def build(
     stationing: Optional[str] = None,
     alignment: Optional[str] = None,
     cant_pivot: Optional[str] = None,
+    placement: Optional[str] = None,
     irregularities: Optional[_Path] = None,
     irregularities_text: Optional[str] = None,
     irregularities_layout: Optional[_Path] = None,
-) -> list[tuple[TrackHandle, str, int, float, list[str], list[tuple[str, _Column]], list[tuple[str, _Column]]]]: ...
+) -> list[tuple[TrackHandle, str, int, float, list[str], list[tuple[str, _Column]], list[tuple[str, _Column]], Optional[str]]]: ...
 def write(
     tracks: Sequence[TrackHandle],
     out_dir: _Path,

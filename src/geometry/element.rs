@@ -29,6 +29,24 @@ crate::named::named_enum! {
         Angle => "angle",
         /// e = e_start + Δe·g(ξ) and φ_t = asin(e/B) (or atan): the cant itself follows the shape.
         Cant => "cant",
+        /// IfcOpenShell's rule (Bonsai's frames): inside a transition φ_t is linear in the
+        /// deviating elevation between the end angles asin(e/B); the deviating elevation
+        /// follows the shape, so φ_t = φ_t,start + Δφ_t·g(ξ), as `angle` does.
+        IfcOpenShell => "ifcopenshell",
+    }
+}
+
+crate::named::named_enum! {
+    /// Where an alignment file's elements are laid out (SPEC section 6, "Placement").
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Placement {
+        /// Each horizontal element from its own stated start point and direction, the
+        /// misfit to the next stated start taken up inside it (alignment files' default).
+        #[default]
+        Stated => "stated",
+        /// One curve integrated from the first stated point: the misfits add up along the track.
+        Integrated => "integrated",
     }
 }
 

@@ -2,10 +2,76 @@
 //! their breakpoints into segments, chained so that heading, arc length and
 //! position are continuous at every joint (SPEC sections 2 and 6).
 
-use super::alignment::{Alignment, Element, TrackSettings};
+use super::alignment::Stated;
+use super::alignment::{Alignment, Element, HorizontalLaw, TrackSettings, VerticalLaw};
 use super::laws::{Cant, Horizontal, Vertical};
+use super::placement::Blend;
 use super::segment::{Changed, Limit, Segment, State};
 use nalgebra::Vector3;
+use std::f64::consts::TAU;
+
+/// The height `stated` gives at `station`, if any.
+fn stated_height(stated: &Stated, station: f64) -> Option<f64> {
+    let i = stated
+        .heights
+        .partition_point(|(s, _)| *s < station - SAME_STATION * (1.0 + station.abs()));
+    stated
+        .heights
+        .get(i)
+        .filter(|(s, _)| same(*s, station))
+        .map(|(_, z)| *z)
+}
+
+/// Blends into each horizontal element of `h` the misfit between its end,
+/// as `segments` integrate it from its stated start, and the next stated
+/// start (or the stated end; none after the last element without one), and
+/// into each vertical element of `v` the misfit between its end height and
+/// the height stated there (none where none is).
+fn take_up_misfits(
+    segments: &mut [Segment],
+    h: &[Element<HorizontalLaw>],
+    v: &[Element<VerticalLaw>],
+    stated: &Stated,
+) {
+    let horizontal_of = |seg: &Segment| covering(h, seg.station_start, seg.station_end);
+    let vertical_of = |seg: &Segment| covering(v, seg.station_start, seg.station_end);
+    let mut ends = vec![None; h.len()];
+    let mut heights = vec![None; v.len()];
+    for seg in segments.iter() {
+        let end = seg.position_at(seg.length());
+        ends[horizontal_of(seg)] = Some(end);
+        heights[vertical_of(seg)] = Some(end[2]);
+    }
+    let plan: Vec<Option<Blend>> = (0..h.len())
+        .map(|k| {
+            let target = match stated.starts.get(k + 1) {
+                Some((p, _)) => Some(*p),
+                None => stated.end,
+            }?;
+            let end = ends[k]?;
+            let delta = [target[0] - end[0], target[1] - end[1], 0.0];
+            (delta != [0.0; 3]).then_some(Blend {
+                delta,
+                start: h[k].start,
+                length: h[k].length(),
+            })
+        })
+        .collect();
+    let height: Vec<Option<Blend>> = (0..v.len())
+        .map(|k| {
+            let delta = [0.0, 0.0, stated_height(stated, v[k].end)? - heights[k]?];
+            (delta[2] != 0.0).then_some(Blend {
+                delta,
+                start: v[k].start,
+                length: v[k].length(),
+            })
+        })
+        .collect();
+    for seg in segments.iter_mut() {
+        let (a, b) = (plan[horizontal_of(seg)], height[vertical_of(seg)]);
+        seg.set_blends(a, b);
+    }
+}
 
 /// The track centerline of a valid [`Alignment`]: at least one segment, so
 /// at least two points, by construction.
@@ -33,6 +99,19 @@ impl Track {
     /// Builds the track of `alignment`: one segment between each two
     /// consecutive breakpoints of its horizontal, vertical and cant layouts.
     pub fn new(alignment: &Alignment) -> Track {
+        Track::build(alignment, alignment.stated())
+    }
+
+    /// The track of `alignment` integrated as one curve from its origin,
+    /// whatever placement it states: what the closure report measures
+    /// stated points against.
+    pub fn integrated(alignment: &Alignment) -> Track {
+        Track::build(alignment, None)
+    }
+
+    /// The track, each horizontal element laid out from its start in
+    /// `stated` (the misfit to the next taken up inside it) where given.
+    fn build(alignment: &Alignment, stated: Option<&Stated>) -> Track {
         let settings = *alignment.settings();
         let (h, v, c) = (
             alignment.horizontal(),
@@ -75,10 +154,30 @@ impl Track {
                 vertical: index > 0 && starts_at(v, a),
                 cant: index > 0 && starts_at(c, a),
             };
+            let element = covering(h, a, b);
+            if let Some(stated) = stated {
+                if index == 0 || changed.horizontal {
+                    // The element starts where the file says, in its direction
+                    // (unwrapped to the heading so far: ψ is continuous).
+                    let (point, direction) = stated.starts[element];
+                    let turns = ((psi - direction) / TAU).round();
+                    psi = match turns == 0.0 {
+                        true => direction,
+                        false => direction + TAU * turns,
+                    };
+                    position[0] = point[0];
+                    position[1] = point[1];
+                }
+                if index == 0 || changed.vertical {
+                    if let Some(z) = stated_height(stated, a) {
+                        position[2] = z;
+                    }
+                }
+            }
             let segment = Segment::new(
                 index,
                 [a, b],
-                horizontals[covering(h, a, b)],
+                horizontals[element],
                 verticals[covering(v, a, b)],
                 cants[covering(c, a, b)],
                 settings.stationing,
@@ -93,6 +192,9 @@ impl Track {
             position = segment.position_at(segment.length());
             s = segment.s_end;
             segments.push(segment);
+        }
+        if let Some(stated) = stated {
+            take_up_misfits(&mut segments, h, v, stated);
         }
         Track { segments, settings }
     }

@@ -231,6 +231,9 @@ fn track_input(
         settings,
         alignment,
         closures: Vec::new(),
+        profile_closures: Vec::new(),
+        cant_closures: Vec::new(),
+        notes: Vec::new(),
     })
 }
 

@@ -15,7 +15,8 @@ pub use super::closure::{closure_report, Closure, Source};
 
 use crate::error::{Error, InputError};
 use crate::geometry::alignment::{
-    Alignment, AlignmentError, CantLaw, Element, HorizontalLaw, Layout, Stationing, VerticalLaw,
+    Alignment, AlignmentError, CantLaw, Element, HorizontalLaw, Layout, Placement, Stated,
+    Stationing, VerticalLaw,
 };
 use crate::geometry::laws::Vertical;
 use crate::geometry::shape::Shape;
@@ -40,6 +41,23 @@ pub struct StatedStart {
     pub direction: f64,
     /// The segment in the file.
     pub source: Source,
+}
+
+/// A vertical segment's start as its file states it (IFC `StartHeight`,
+/// `StartGradient`), for stated placement of the profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatedHeight {
+    /// Station (horizontal distance along) of the segment's start [m].
+    pub station: f64,
+    /// Stated height [m].
+    pub height: f64,
+    /// Stated gradient (tan θ) [-].
+    pub gradient: f64,
+    /// The segment in the file.
+    pub source: Source,
+    /// Whether it is a zero-length (closing) segment: checked, not placed
+    /// (Huni Valley's states 0.15 m at the end of a profile flat at 0).
+    pub closing: bool,
 }
 
 /// One alignment of a file, in SI units (m, rad). Stations are distances
@@ -79,6 +97,14 @@ pub struct ImportedAlignment {
     /// Where the file states the last element ends (IFC's zero-length
     /// closing segment, LandXML's last End point), checked like a start.
     pub end: Option<StatedStart>,
+    /// Where the file contradicts itself and which reading is built (a
+    /// LandXML `CircCurve` whose radius, length and grades disagree): warned
+    /// about as the closure is, refused with `--strict`.
+    pub notes: Vec<(Source, String)>,
+    /// The height and gradient each vertical segment states at its start
+    /// (IFC; empty for LandXML, whose profile heights follow from its PVIs),
+    /// in station order, zero-length segments included.
+    pub heights: Vec<StatedHeight>,
     /// The start station of each item of the file's profile (an IFC
     /// segment, a LandXML PVI or curve) and where it is, in station order:
     /// errors in a vertical element name the item it starts in.
@@ -118,6 +144,8 @@ impl ImportedAlignment {
             cant_pivot: None,
             starts: Vec::new(),
             end: None,
+            notes: Vec::new(),
+            heights: Vec::new(),
             vertical_sources: Vec::new(),
             cant_sources: Vec::new(),
         }
@@ -213,6 +241,19 @@ impl ImportedAlignment {
             settings.track_settings(),
         )
         .map_err(|e| self.alignment_error(path, &e, &starts))?;
+        let alignment = match settings.placement {
+            Placement::Integrated => alignment,
+            Placement::Stated => {
+                let heights = placed_heights(&self.heights, alignment.vertical());
+                alignment
+                    .with_stated(Stated {
+                        starts: self.starts.iter().map(|s| (s.point, s.direction)).collect(),
+                        end: self.end.map(|s| s.point),
+                        heights,
+                    })
+                    .map_err(|e| at(e.to_string()))?
+            }
+        };
         validate::check_node_count(&alignment, settings.spacing).map_err(at)?;
         let mut input = TrackInput {
             name: name.to_string(),
@@ -222,8 +263,22 @@ impl ImportedAlignment {
             settings,
             alignment,
             closures: Vec::new(),
+            profile_closures: Vec::new(),
+            cant_closures: Vec::new(),
+            notes: Vec::new(),
         };
-        input.closures = self.closure(&input.track());
+        // Against the one integrated curve, whatever the placement: the track
+        // misfit is what integration adds up, the segment misfit what stated
+        // placement takes up.
+        let integrated = crate::geometry::Track::integrated(&input.alignment);
+        input.closures = self.closure(&integrated);
+        input.profile_closures = self.profile_closure(&integrated);
+        input.cant_closures = self.cant_closure();
+        input.notes = self
+            .notes
+            .iter()
+            .map(|(s, m)| (s.line(), format!("{}: {s}: {m}", self.label())))
+            .collect();
         Ok(input)
     }
 
@@ -300,6 +355,30 @@ impl ImportedAlignment {
             None => self.source.to_string(),
         }
     }
+}
+
+/// The stated heights of `heights` (closing segments left out) at the
+/// start of the element of `vertical` each begins, where [`cover`] moved
+/// that start by up to [`OVERHANG`] to meet the element before (UT_AWC_1
+/// starts #116 at 61.67185 m, 10 µm before #114 ends).
+fn placed_heights(heights: &[StatedHeight], vertical: &[Element<VerticalLaw>]) -> Vec<(f64, f64)> {
+    let mut placed = heights
+        .iter()
+        .filter(|h| !h.closing)
+        .map(|h| {
+            let k = vertical.partition_point(|e| e.start < h.station);
+            let near = [k.checked_sub(1), Some(k)]
+                .into_iter()
+                .flatten()
+                .filter_map(|i| vertical.get(i))
+                .map(|e| e.start)
+                .filter(|s| (s - h.station).abs() <= OVERHANG)
+                .min_by(|a, b| (a - h.station).abs().total_cmp(&(b - h.station).abs()));
+            (near.unwrap_or(h.station), h.height)
+        })
+        .collect::<Vec<_>>();
+    placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    placed
 }
 
 /// A vertical element cut to `[a, b]`: every vertical law is linear in
@@ -561,6 +640,85 @@ pub fn safe_name(name: &str) -> String {
 }
 
 impl ImportedAlignment {
+    /// Where each cant element starts against the end of the one before it
+    /// (contiguous ones only): as [`Closure`]s whose `distance` and
+    /// `local[0]` are the jump |Δe| of the cant [m] (each element keeps its
+    /// stated values, so the jump stays in the track) and whose angles are 0.
+    pub fn cant_closure(&self) -> Vec<Closure> {
+        let source_at = |station: f64| {
+            let k = self
+                .cant_sources
+                .partition_point(|(s, _)| *s <= station + 1e-9);
+            k.checked_sub(1)
+                .map_or(self.source, |k| self.cant_sources[k].1)
+        };
+        self.cant
+            .windows(2)
+            .enumerate()
+            .filter(|(_, w)| (w[1].start - w[0].end).abs() <= OVERHANG)
+            .map(|(k, w)| {
+                let jump = (w[1].law.start - w[0].law.end).abs();
+                Closure {
+                    segment: k + 2,
+                    station: w[1].start,
+                    source: source_at(w[1].start),
+                    distance: jump,
+                    direction: 0.0,
+                    local: [jump, 0.0],
+                    is_end: false,
+                    length: w[0].length(),
+                }
+            })
+            .collect()
+    }
+
+    /// The closure of every stated height after the first, against `track`
+    /// (built from this alignment, integrated): as [`Closure`]s whose
+    /// `distance` is the height misfit [m] to the track and `direction` the
+    /// stated gradient's angle minus the track's θ just before [rad], and
+    /// `local` the same against the vertical segment before alone, laid
+    /// out from its own stated start height.
+    pub fn profile_closure(&self, track: &crate::geometry::Track) -> Vec<Closure> {
+        let (first, last) = self.stations();
+        let tol = 1e-9 * last.abs().max(first.abs()).max(1.0);
+        let z = |station: f64| track.position_at(station)[2];
+        // θ just before `station`: the left-hand limit of the segment ending there.
+        let theta_before = |station: f64| {
+            let segments = track.segments();
+            let k = segments.partition_point(|s| s.station_start < station - tol);
+            let seg = &segments[k.saturating_sub(1)];
+            let t = (station - seg.station_start).clamp(0.0, seg.length());
+            seg.state(t, crate::geometry::Limit::Left, track.settings().gravity)
+                .theta
+        };
+        let on_track: Vec<&StatedHeight> = self
+            .heights
+            .iter()
+            .filter(|h| h.station > first - tol && h.station < last + tol)
+            .collect();
+        on_track
+            .windows(2)
+            .enumerate()
+            .filter(|(_, pair)| pair[1].station > pair[0].station + tol)
+            .map(|(k, pair)| {
+                let (before, stated) = (pair[0], pair[1]);
+                let (za, zb) = (z(before.station), z(stated.station));
+                let theta = theta_before(stated.station);
+                let direction = stated.gradient.atan() - theta;
+                Closure {
+                    segment: k + 2,
+                    station: stated.station,
+                    source: stated.source,
+                    distance: (stated.height - zb).abs(),
+                    direction,
+                    local: [(stated.height - (before.height + zb - za)).abs(), direction],
+                    is_end: stated.closing,
+                    length: stated.station - before.station,
+                }
+            })
+            .collect()
+    }
+
     /// The closure of every horizontal segment after the first, against `track` (built from this alignment).
     pub fn closure(&self, track: &crate::geometry::Track) -> Vec<Closure> {
         let turn = |d: f64| d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
@@ -599,6 +757,7 @@ impl ImportedAlignment {
                         turn(stated.direction - laid_direction),
                     ],
                     is_end: k + 2 > self.starts.len(),
+                    length: stated.station - before.station,
                 }
             })
             .collect()
@@ -742,7 +901,7 @@ mod tests {
         let track = a
             .track_input(Path::new("a.xml"), "a", &Default::default())
             .unwrap()
-            .track();
+            .integrated_track();
         a.closure(&track)
     }
 
@@ -763,7 +922,7 @@ mod tests {
             c[1]
         );
         assert!((c[1].distance - 0.1).abs() < 1e-6 && (c[1].direction - kink).abs() < 1e-15);
-        let (text, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (text, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert!(text.contains("2 stated points"), "{text}");
         // One warning, at the kink; the end closes on its own segment.
         assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -776,7 +935,7 @@ mod tests {
         );
         // An end stated 5 cm short of the second line's end is named as the end.
         let c = closures_of(&two_lines(0.0, Some([1199.95, 2000.0])));
-        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert_eq!(warnings.len(), 1, "{warnings:?}");
         assert!(
             warnings[0]
@@ -791,9 +950,9 @@ mod tests {
             small,
             Some([1100.0 + 100.0 * small.cos(), 2000.0 + 100.0 * small.sin()]),
         ));
-        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-3, 1e-6, Placement::Integrated);
         assert!(warnings.is_empty(), "{warnings:?}");
-        let (_, warnings) = closure_report("A", &c, 1e-5, 1e-6);
+        let (_, warnings) = closure_report("A", &c, 1e-5, 1e-6, Placement::Integrated);
         assert_eq!(warnings.len(), 1, "{warnings:?}");
         assert!(
             warnings[0]
