@@ -144,6 +144,7 @@ fn main() {
             jobs: Some(jobs),
             worst: trackprep::columns::Q::PhiFrenet,
             closure: trackprep::convert::CLOSURE_TOLERANCES,
+            dataset: false,
         };
         // Only the table files are named line*; the car* files are fitted.
         let t = Instant::now();

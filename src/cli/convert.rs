@@ -25,6 +25,11 @@ superelevation in, [grade %]). A .toml file is a trackprep track file. An .ifc o
 file is an IFC 4.3 or LandXML alignment file: each of its alignments is built, with no \
 <name>.table.csv (docs/import.md).
 
+With --dataset (and --format parquet), the Parquet outputs are also one Hive-partitioned \
+dataset in --out: nodes/line=<name>/part-0.parquet, joints/line=<name>/part-0.parquet (the same \
+bytes as <name>.nodes.parquet and <name>.joints.parquet; <name> percent-encoded as Hive does), \
+which DuckDB, polars and Spark read as one table with a `line` column.
+
 Files whose outputs are all at least as new as the file (and the mapping file) and were \
 converted from this very file are skipped unless --force. A file's outputs are written as \
 one set (all or none); no output may replace a file the batch reads.
@@ -79,6 +84,9 @@ pub struct ConvertArgs {
     /// Warn where an IFC or LandXML segment's start direction differs more than this from the end of the one before it [rad].
     #[arg(long, value_name = "RAD", default_value_t = crate::convert::CLOSURE_TOLERANCES.1, value_parser = positive)]
     pub closure_angle: f64,
+    /// Also write the Parquet outputs as one Hive-partitioned dataset: <table>/line=<name>/part-0.parquet for nodes and joints (and the rails), read as one table with a `line` column by DuckDB, polars and Spark (needs --format parquet; docs/convert.md).
+    #[arg(long)]
+    pub dataset: bool,
     /// Warnings (in the summary, after the file they are about).
     #[command(flatten)]
     pub warnings: super::WarningArgs,
@@ -97,6 +105,15 @@ pub fn run(args: &ConvertArgs) -> Result<ExitCode, crate::Error> {
         }),
         None => None,
     };
+    if args.dataset && !args.output.format.contains(&crate::build::Format::Parquet) {
+        return Err(crate::ArgumentError::new(
+            "dataset",
+            "partitions the Parquet outputs: it needs ",
+        )
+        .and("format")
+        .then(" parquet (or a list with it, such as csv,parquet)")
+        .into());
+    }
     let options = Options {
         out_dir: args.out.clone(),
         overrides: args.settings.overrides(),
@@ -111,6 +128,7 @@ pub fn run(args: &ConvertArgs) -> Result<ExitCode, crate::Error> {
         jobs: args.jobs.map(usize::from),
         worst: args.worst,
         closure: (args.closure_tolerance, args.closure_angle),
+        dataset: args.dataset,
     };
     let files = batch::expand_sources(&args.sources, args.layout.as_deref())?;
     let progress = if args.quiet {

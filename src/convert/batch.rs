@@ -1,7 +1,7 @@
 //! A batch: sources expanded to files, up-to-date files skipped, the rest
 //! converted in parallel, and the summary.
 
-use super::{convert_file, is_toml, output_name, output_paths, Converted, Options, Source};
+use super::{convert_file, is_toml, output_name, Converted, Options, Source};
 use crate::columns::Q;
 use crate::error::{ArgumentError, Error, InputError};
 use crate::format::{Inputs, OutputLock};
@@ -189,7 +189,7 @@ pub fn up_to_date(path: &Path, options: &Options) -> bool {
     if crate::input::import::FileKind::of(path).is_some() {
         return false;
     }
-    let outputs = output_paths(&output_name(path), &options.out_dir, &options.output);
+    let outputs = super::batch_output_paths(&output_name(path), options);
     let Some(oldest_output) = outputs
         .iter()
         .map(|p| modified(p))
@@ -327,7 +327,7 @@ pub fn run(
     let inputs = batch_inputs(files, options);
     // An output that would replace a file the batch reads stops the batch before anything is written.
     for f in files {
-        for out in output_paths(&output_name(f), &options.out_dir, &options.output) {
+        for out in super::batch_output_paths(&output_name(f), options) {
             if let Some(input) = inputs.find(&out) {
                 return Err(ArgumentError::within(
                     "out",

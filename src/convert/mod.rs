@@ -44,6 +44,8 @@ pub struct Options {
     pub worst: Q,
     /// The closure tolerances of an alignment file's segments: distance [m] and angle [rad].
     pub closure: (f64, f64),
+    /// Also write the Parquet outputs as one partitioned dataset (`--dataset`, [`crate::format::dataset`]).
+    pub dataset: bool,
 }
 
 /// The closure tolerances `build` warns beyond by default: 1 mm and 1 µrad.
@@ -115,6 +117,20 @@ pub fn output_name(path: &Path) -> String {
 pub fn output_paths(name: &str, out_dir: &Path, output: &OutputOptions) -> Vec<PathBuf> {
     let mut paths = crate::build::output_paths(name, out_dir, output);
     paths.push(out_dir.join(format!("{name}.table.csv")));
+    paths
+}
+
+/// [`output_paths`], with the dataset's partition files first where `options.dataset`.
+pub fn batch_output_paths(name: &str, options: &Options) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    if options.dataset {
+        paths.extend(
+            crate::format::dataset::partitions(name, &options.out_dir, &options.output)
+                .into_iter()
+                .map(|(_, part)| part),
+        );
+    }
+    paths.extend(output_paths(name, &options.out_dir, &options.output));
     paths
 }
 
@@ -252,6 +268,15 @@ pub fn convert_file(
         .stage(&mut set)
         .map_err(fail)?
         .remove(0);
+    if options.dataset {
+        crate::format::dataset::stage_partitions(
+            &mut set,
+            [outcome.input.name.as_str()],
+            &options.output,
+            &crate::input::file::display_name(path),
+        )
+        .map_err(fail)?;
+    }
     set.stage_bytes(&table_path, text.as_bytes())
         .map_err(fail)?;
     let written = set.commit().map_err(fail)?;
@@ -292,6 +317,15 @@ fn convert_alignments(
         .output(options.output.clone())
         .stage(&mut set)
         .map_err(fail)?;
+    if options.dataset {
+        crate::format::dataset::stage_partitions(
+            &mut set,
+            outcomes.iter().map(|o| o.input.name.as_str()),
+            &options.output,
+            &crate::input::file::display_name(path),
+        )
+        .map_err(fail)?;
+    }
     let several = outcomes.len() > 1;
     for (outcome, alignment) in outcomes.into_iter().zip(&alignments) {
         segments += outcome.segments;

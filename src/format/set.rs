@@ -426,7 +426,7 @@ impl<'a> OutputSet<'a> {
                 path.display()
             )));
         }
-        if path.parent() != Some(self.lock.dir()) {
+        if path.parent() != Some(self.lock.dir()) && !in_subfolder(path, self.lock.dir()) {
             return Err(Error::Usage(format!(
                 "{}: not in the locked output folder {}",
                 path.display(),
@@ -463,6 +463,60 @@ impl<'a> OutputSet<'a> {
         Ok(value)
     }
 
+    /// Stages `path` with the bytes of `staged`, a file this set staged
+    /// before: a second name of the same synced temporary file (a hard link)
+    /// where the file system allows, else a synced copy. `path` may be in a
+    /// subfolder of the set's folder, created if needed.
+    pub fn stage_same_bytes(&mut self, path: &Path, staged: &Path) -> Result<(), Error> {
+        let from = self
+            .staged
+            .iter()
+            .find(|s| claim_key(&s.path) == claim_key(staged))
+            .map(|s| s.temp.path().to_path_buf())
+            .ok_or_else(|| {
+                Error::Usage(format!(
+                    "{}: not an output of this run, so {} cannot take its bytes",
+                    staged.display(),
+                    path.display()
+                ))
+            })?;
+        if self.claimed.contains(&claim_key(path)) {
+            self.check(path)?;
+        } else {
+            self.claim(&[path.to_path_buf()], "another output of this run")?;
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        // This run holds the folder's lock, so temporaries here of processes gone are a killed run's.
+        remove_stale_temporaries(dir);
+        let linked = with_temp_builder(path, |b| {
+            b.make_in(dir, |p| {
+                std::fs::hard_link(&from, p)?;
+                File::open(p)
+            })
+        });
+        let temp = match linked {
+            Ok(temp) => temp,
+            Err(_) => {
+                let temp = temp_beside(path)?;
+                let mut source = File::open(&from).map_err(|e| Error::io(staged, e))?;
+                std::io::copy(&mut source, &mut temp.as_file()).map_err(|e| Error::io(path, e))?;
+                temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
+                temp
+            }
+        };
+        self.staged.push(Staged {
+            temp,
+            path: path.to_path_buf(),
+        });
+        Ok(())
+    }
+
     /// [`OutputSet::stage`] for writers of plain bytes.
     pub fn stage_bytes(&mut self, path: &Path, bytes: &[u8]) -> Result<(), Error> {
         self.stage(path, |w| w.write_all(bytes).map_err(|e| Error::io(path, e)))
@@ -480,10 +534,28 @@ impl<'a> OutputSet<'a> {
             temp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
             written.push(path);
         }
-        sync_dir(match self.lock.dir() {
+        // The folders that gained a name: the set's, and any subfolder of
+        // it a file was staged in, with the folders between.
+        let top = match self.lock.dir() {
             d if d.as_os_str().is_empty() => Path::new("."),
             d => d,
-        });
+        };
+        let mut dirs: Vec<&Path> = Vec::new();
+        for path in &written {
+            let mut dir = path.parent();
+            while let Some(d) =
+                dir.filter(|d| d.starts_with(self.lock.dir()) && *d != self.lock.dir())
+            {
+                if !dirs.contains(&d) {
+                    dirs.push(d);
+                }
+                dir = d.parent();
+            }
+        }
+        for d in dirs {
+            sync_dir(d);
+        }
+        sync_dir(top);
         Ok(written)
     }
 }
@@ -499,6 +571,11 @@ pub(crate) fn temp_beside(path: &Path) -> Result<NamedTempFile, Error> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    with_temp_builder(path, |b| b.tempfile_in(dir)).map_err(|e| Error::io(path, e))
+}
+
+/// `make` given the builder of [`temp_beside`]'s names and mode.
+fn with_temp_builder<R>(path: &Path, make: impl FnOnce(&tempfile::Builder) -> R) -> R {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -511,7 +588,17 @@ pub(crate) fn temp_beside(path: &Path) -> Result<NamedTempFile, Error> {
         .rand_bytes(TEMP_RANDOM);
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    builder.tempfile_in(dir).map_err(|e| Error::io(path, e))
+    make(&builder)
+}
+
+/// Whether `path` is in a subfolder of `dir` (by name: no `..` on the way).
+fn in_subfolder(path: &Path, dir: &Path) -> bool {
+    path.strip_prefix(dir).is_ok_and(|rest| {
+        rest.components().count() > 1
+            && rest
+                .components()
+                .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
+    })
 }
 
 /// The pid in the name of a temporary file [`temp_beside`] makes,
@@ -651,6 +738,44 @@ mod tests {
         expected.extend_from_slice(&data[..step]);
         set.commit().unwrap();
         assert!(std::fs::read(&path).unwrap() == expected);
+    }
+
+    /// A second name of a staged file, in a subfolder made for it, appears
+    /// only at commit, with the same bytes; a failed set leaves neither.
+    #[test]
+    fn a_file_staged_under_a_second_name_appears_with_its_set() {
+        let dir = tempfile::tempdir().unwrap();
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let none = Inputs::new();
+        let file = dir.path().join("t.nodes.parquet");
+        let part = dir.path().join("nodes/line=t/part-0.parquet");
+        let mut set = OutputSet::new(&lock, &none);
+        set.stage_bytes(&file, b"bytes").unwrap();
+        set.stage_same_bytes(&part, &file).unwrap();
+        assert!(!part.exists() && !file.exists());
+        drop(set);
+        assert!(temporaries_in(&part).is_empty() && !part.exists());
+        // The paths stay claimed for the failed run: the next run writes them.
+        drop(lock);
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let mut set = OutputSet::new(&lock, &none);
+        let err = set.stage_same_bytes(&part, &file).unwrap_err().to_string();
+        assert!(err.contains("not an output of this run"), "{err}");
+        let outside = dir.path().join("../elsewhere/part-0.parquet");
+        set.stage_bytes(&file, b"bytes").unwrap();
+        assert!(set.stage_same_bytes(&outside, &file).is_err());
+        set.stage_same_bytes(&part, &file).unwrap();
+        set.commit().unwrap();
+        assert_eq!(std::fs::read(&part).unwrap(), b"bytes");
+        assert_eq!(std::fs::read(&file).unwrap(), b"bytes");
+        assert_eq!(names(part.parent().unwrap()), ["part-0.parquet"]);
+    }
+
+    fn temporaries_in(path: &Path) -> Vec<String> {
+        names(path.parent().unwrap())
+            .into_iter()
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
     }
 
     #[test]

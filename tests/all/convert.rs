@@ -461,3 +461,53 @@ fn sampled_flag_fits_si_surveys() {
     let acc = accuracy(&truth, &fitted);
     assert!(acc.breakpoint < 3.0 && acc.curvature < 0.02);
 }
+
+/// `--dataset` partitions the Parquet outputs; it needs the parquet format,
+/// and a missing partition makes its file out of date.
+#[test]
+fn the_dataset_needs_parquet_and_counts_for_up_to_date() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let surveys = crate::util::data("surveys");
+    trackprep()
+        .arg("convert")
+        .arg(&surveys)
+        .args(["--dataset", "-q", "-o"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "--dataset partitions the Parquet outputs: it needs --format parquet",
+        ));
+    assert!(!out.exists(), "a refused batch writes nothing");
+    let convert = || {
+        trackprep()
+            .arg("convert")
+            .arg(&surveys)
+            .args(["--format", "parquet", "--dataset", "-q", "-o"])
+            .arg(&out)
+            .assert()
+            .success()
+    };
+    convert().stdout(predicate::str::contains("3 files: 3 converted"));
+    for table in ["nodes", "joints"] {
+        for name in ["metric", "si", "us"] {
+            let part = out.join(table).join(format!("line={name}/part-0.parquet"));
+            assert_eq!(
+                std::fs::read(&part).unwrap(),
+                std::fs::read(out.join(format!("{name}.{table}.parquet"))).unwrap(),
+                "{}",
+                part.display()
+            );
+        }
+        assert!(crate::util::temporaries(&out.join(table).join("line=si")).is_empty());
+    }
+    convert().stdout(predicate::str::contains(
+        "3 files: 0 converted, 3 up to date",
+    ));
+    std::fs::remove_file(out.join("joints/line=si/part-0.parquet")).unwrap();
+    convert().stdout(predicate::str::contains(
+        "3 files: 1 converted, 2 up to date",
+    ));
+    assert!(out.join("joints/line=si/part-0.parquet").is_file());
+}
