@@ -9,6 +9,8 @@
 //! Built with the `synthetic` feature only (the tests, benchmarks and
 //! examples turn it on through their dev-dependency on trackprep itself).
 
+pub mod network;
+
 use crate::input::{Location, TablePoint};
 
 /// A small deterministic generator (xorshift64*) with uniform and normal

@@ -511,3 +511,61 @@ fn the_dataset_needs_parquet_and_counts_for_up_to_date() {
     ));
     assert!(out.join("joints/line=si/part-0.parquet").is_file());
 }
+
+/// The generated network files of the convert benchmark (IFC and LandXML)
+/// read without warnings and build the track of the table they come from.
+#[test]
+fn generated_alignment_files_build_their_table() {
+    use trackprep::synthetic::{main_line, network};
+    let dir = tempfile::tempdir().unwrap();
+    let table = network::flat(&main_line(6000.0, 5));
+    let csv = dir.path().join("t.csv");
+    std::fs::write(&csv, trackprep::synthetic::to_csv(&table)).unwrap();
+    std::fs::write(dir.path().join("t_ifc.ifc"), network::ifc(&table, "t")).unwrap();
+    std::fs::write(dir.path().join("t_xml.xml"), network::landxml(&table, "t")).unwrap();
+    let out = dir.path().join("out");
+    let assert = trackprep()
+        // The files' rail-head distance, and their cant following its shape.
+        .args([
+            "convert",
+            "-q",
+            "--cant-base",
+            "1.5",
+            "--bank-interpolation",
+            "cant",
+        ])
+        .args(["--spacing", "5", "-o"])
+        .arg(&out)
+        .arg(dir.path().join("t.csv"))
+        .arg(dir.path().join("t_ifc.ifc"))
+        .arg(dir.path().join("t_xml.xml"))
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
+    assert!(!stdout.contains("warning"), "{stdout}");
+    let read = |name: &str| {
+        let mut r = csv::Reader::from_path(out.join(format!("{name}.nodes.csv"))).unwrap();
+        let header = r.headers().unwrap().clone();
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        let (x, y, phi) = (col("x"), col("y"), col("phi_linear"));
+        r.records()
+            .map(|rec| {
+                let rec = rec.unwrap();
+                let f = |i: usize| rec[i].parse::<f64>().unwrap();
+                [f(x), f(y), f(phi)]
+            })
+            .collect::<Vec<_>>()
+    };
+    let table_nodes = read("t");
+    assert!(table_nodes.len() > 1000);
+    for name in ["t_ifc", "t_xml"] {
+        let nodes = read(name);
+        assert_eq!(nodes.len(), table_nodes.len(), "{name}");
+        let worst = nodes
+            .iter()
+            .zip(&table_nodes)
+            .map(|(a, b)| [(a[0] - b[0]).hypot(a[1] - b[1]), (a[2] - b[2]).abs()])
+            .fold([0.0f64; 2], |m, d| [m[0].max(d[0]), m[1].max(d[1])]);
+        assert!(worst[0] < 1e-4 && worst[1] < 1e-6, "{name}: {worst:?}");
+    }
+}
