@@ -379,6 +379,8 @@ pub struct OutputSet<'a> {
     staged: Vec<Staged>,
     /// The paths this set claimed from the lock (by [`claim_key`]).
     claimed: Vec<PathBuf>,
+    /// Subfolders this set created for its files, whose parents gain a name at commit.
+    created: Vec<PathBuf>,
 }
 
 impl<'a> OutputSet<'a> {
@@ -389,6 +391,7 @@ impl<'a> OutputSet<'a> {
             inputs,
             staged: Vec::new(),
             claimed: Vec::new(),
+            created: Vec::new(),
         }
     }
 
@@ -490,6 +493,11 @@ impl<'a> OutputSet<'a> {
             _ => Path::new("."),
         };
         if !dir.is_dir() {
+            let mut missing = Some(dir);
+            while let Some(d) = missing.filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
+                self.created.push(d.to_path_buf());
+                missing = d.parent();
+            }
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         }
         // This run holds the folder's lock, so temporaries here of processes gone are a killed run's.
@@ -534,28 +542,25 @@ impl<'a> OutputSet<'a> {
             temp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
             written.push(path);
         }
-        // The folders that gained a name: the set's, and any subfolder of
-        // it a file was staged in, with the folders between.
-        let top = match self.lock.dir() {
-            d if d.as_os_str().is_empty() => Path::new("."),
-            d => d,
-        };
+        // The folders that gained a name: those of the files, and the
+        // parents of the folders this set created.
         let mut dirs: Vec<&Path> = Vec::new();
-        for path in &written {
-            let mut dir = path.parent();
-            while let Some(d) =
-                dir.filter(|d| d.starts_with(self.lock.dir()) && *d != self.lock.dir())
-            {
-                if !dirs.contains(&d) {
-                    dirs.push(d);
-                }
-                dir = d.parent();
+        for d in written
+            .iter()
+            .chain(&self.created)
+            .filter_map(|p| p.parent())
+        {
+            if !dirs.contains(&d) {
+                dirs.push(d);
             }
         }
         for d in dirs {
-            sync_dir(d);
+            sync_dir(if d.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                d
+            });
         }
-        sync_dir(top);
         Ok(written)
     }
 }
