@@ -38,6 +38,10 @@ pub type TempWriter = BufWriter<Writeback>;
 /// Started early, the disk writes while the run is still computing, and the
 /// final sync waits only for the last pages. It is a hint: the sync before
 /// the rename is what makes the file durable, as before.
+///
+/// Past its first [`Writeback::STEP`] bytes, a file written straight through
+/// is written with direct writes where the system allows them
+/// ([`super::direct`]), which skip the copy into the page cache.
 #[derive(Debug)]
 pub struct Writeback {
     file: NamedTempFile,
@@ -45,6 +49,20 @@ pub struct Writeback {
     position: u64,
     /// Where the range not yet handed to the kernel for writeback starts.
     started: u64,
+    /// Whether the bytes go out as direct writes.
+    direct: DirectState,
+}
+
+/// Whether a [`Writeback`] writes directly.
+#[derive(Debug)]
+enum DirectState {
+    /// Not yet: the file is written straight through, and not long yet.
+    Untried,
+    /// Every byte from an aligned offset on.
+    #[cfg(target_os = "linux")]
+    On(super::direct::Direct),
+    /// Never again (refused, or the writer went back: buffered from there on).
+    Off,
 }
 
 impl Writeback {
@@ -56,6 +74,16 @@ impl Writeback {
             file,
             position: 0,
             started: 0,
+            direct: DirectState::Untried,
+        }
+    }
+
+    /// Ends direct writing, the bytes all written and the cursor at their end.
+    fn end_direct(&mut self) -> std::io::Result<()> {
+        match std::mem::replace(&mut self.direct, DirectState::Off) {
+            #[cfg(target_os = "linux")]
+            DirectState::On(direct) => direct.finish(self.file.as_file_mut()),
+            _ => Ok(()),
         }
     }
 
@@ -82,13 +110,29 @@ impl Writeback {
         self.started = self.position;
     }
 
-    fn into_inner(self) -> NamedTempFile {
-        self.file
+    fn into_inner(mut self) -> std::io::Result<NamedTempFile> {
+        self.end_direct()?;
+        Ok(self.file)
     }
 }
 
 impl Write for Writeback {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        #[cfg(target_os = "linux")]
+        {
+            if matches!(self.direct, DirectState::Untried) && self.position >= Self::STEP {
+                self.direct = match super::direct::Direct::start(self.file.as_file(), self.position)
+                {
+                    Some(direct) => DirectState::On(direct),
+                    None => DirectState::Off,
+                };
+            }
+            if let DirectState::On(direct) = &mut self.direct {
+                direct.write(buf)?;
+                self.position += buf.len() as u64;
+                return Ok(buf.len());
+            }
+        }
         let n = self.file.write(buf)?;
         self.position += n as u64;
         self.start_writeback();
@@ -96,6 +140,7 @@ impl Write for Writeback {
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
+        self.end_direct()?;
         self.file.flush()
     }
 }
@@ -105,6 +150,8 @@ impl Seek for Writeback {
         // A writer that goes back to patch a header re-dirties pages that
         // may already be on their way; the final sync writes them again.
         // Writeback resumes once writing has gone a step past `started`.
+        // Direct writes end here: what follows is written buffered.
+        self.end_direct()?;
         self.position = self.file.seek(to)?;
         Ok(self.position)
     }
@@ -379,6 +426,8 @@ pub struct OutputSet<'a> {
     staged: Vec<Staged>,
     /// The paths this set claimed from the lock (by [`claim_key`]).
     claimed: Vec<PathBuf>,
+    /// Subfolders this set created for its files, whose parents gain a name at commit.
+    created: Vec<PathBuf>,
 }
 
 impl<'a> OutputSet<'a> {
@@ -389,6 +438,7 @@ impl<'a> OutputSet<'a> {
             inputs,
             staged: Vec::new(),
             claimed: Vec::new(),
+            created: Vec::new(),
         }
     }
 
@@ -426,7 +476,7 @@ impl<'a> OutputSet<'a> {
                 path.display()
             )));
         }
-        if path.parent() != Some(self.lock.dir()) {
+        if path.parent() != Some(self.lock.dir()) && !in_subfolder(path, self.lock.dir()) {
             return Err(Error::Usage(format!(
                 "{}: not in the locked output folder {}",
                 path.display(),
@@ -454,13 +504,73 @@ impl<'a> OutputSet<'a> {
         let temp = writer
             .into_inner()
             .map_err(|e| Error::io(path, e.into_error()))?
-            .into_inner();
+            .into_inner()
+            .map_err(|e| Error::io(path, e))?;
         temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
         self.staged.push(Staged {
             temp,
             path: path.to_path_buf(),
         });
         Ok(value)
+    }
+
+    /// Stages `path` with the bytes of `staged`, a file this set staged
+    /// before: a second name of the same synced temporary file (a hard link)
+    /// where the file system allows, else a synced copy. `path` may be in a
+    /// subfolder of the set's folder, created if needed.
+    pub fn stage_same_bytes(&mut self, path: &Path, staged: &Path) -> Result<(), Error> {
+        let from = self
+            .staged
+            .iter()
+            .find(|s| claim_key(&s.path) == claim_key(staged))
+            .map(|s| s.temp.path().to_path_buf())
+            .ok_or_else(|| {
+                Error::Usage(format!(
+                    "{}: not an output of this run, so {} cannot take its bytes",
+                    staged.display(),
+                    path.display()
+                ))
+            })?;
+        if self.claimed.contains(&claim_key(path)) {
+            self.check(path)?;
+        } else {
+            self.claim(&[path.to_path_buf()], "another output of this run")?;
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            let mut missing = Some(dir);
+            while let Some(d) = missing.filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
+                self.created.push(d.to_path_buf());
+                missing = d.parent();
+            }
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        // This run holds the folder's lock, so temporaries here of processes gone are a killed run's.
+        remove_stale_temporaries(dir);
+        let linked = with_temp_builder(path, |b| {
+            b.make_in(dir, |p| {
+                std::fs::hard_link(&from, p)?;
+                File::open(p)
+            })
+        });
+        let temp = match linked {
+            Ok(temp) => temp,
+            Err(_) => {
+                let temp = temp_beside(path)?;
+                let mut source = File::open(&from).map_err(|e| Error::io(staged, e))?;
+                std::io::copy(&mut source, &mut temp.as_file()).map_err(|e| Error::io(path, e))?;
+                temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
+                temp
+            }
+        };
+        self.staged.push(Staged {
+            temp,
+            path: path.to_path_buf(),
+        });
+        Ok(())
     }
 
     /// [`OutputSet::stage`] for writers of plain bytes.
@@ -480,10 +590,25 @@ impl<'a> OutputSet<'a> {
             temp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
             written.push(path);
         }
-        sync_dir(match self.lock.dir() {
-            d if d.as_os_str().is_empty() => Path::new("."),
-            d => d,
-        });
+        // The folders that gained a name: those of the files, and the
+        // parents of the folders this set created.
+        let mut dirs: Vec<&Path> = Vec::new();
+        for d in written
+            .iter()
+            .chain(&self.created)
+            .filter_map(|p| p.parent())
+        {
+            if !dirs.contains(&d) {
+                dirs.push(d);
+            }
+        }
+        for d in dirs {
+            sync_dir(if d.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                d
+            });
+        }
         Ok(written)
     }
 }
@@ -499,6 +624,11 @@ pub(crate) fn temp_beside(path: &Path) -> Result<NamedTempFile, Error> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    with_temp_builder(path, |b| b.tempfile_in(dir)).map_err(|e| Error::io(path, e))
+}
+
+/// `make` given the builder of [`temp_beside`]'s names and mode.
+fn with_temp_builder<R>(path: &Path, make: impl FnOnce(&tempfile::Builder) -> R) -> R {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -511,7 +641,17 @@ pub(crate) fn temp_beside(path: &Path) -> Result<NamedTempFile, Error> {
         .rand_bytes(TEMP_RANDOM);
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    builder.tempfile_in(dir).map_err(|e| Error::io(path, e))
+    make(&builder)
+}
+
+/// Whether `path` is in a subfolder of `dir` (by name: no `..` on the way).
+fn in_subfolder(path: &Path, dir: &Path) -> bool {
+    path.strip_prefix(dir).is_ok_and(|rest| {
+        rest.components().count() > 1
+            && rest
+                .components()
+                .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
+    })
 }
 
 /// The pid in the name of a temporary file [`temp_beside`] makes,
@@ -651,6 +791,73 @@ mod tests {
         expected.extend_from_slice(&data[..step]);
         set.commit().unwrap();
         assert!(std::fs::read(&path).unwrap() == expected);
+    }
+
+    /// A second name of a staged file, in a subfolder made for it, appears
+    /// only at commit, with the same bytes; a failed set leaves neither.
+    #[test]
+    fn a_file_staged_under_a_second_name_appears_with_its_set() {
+        let dir = tempfile::tempdir().unwrap();
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let none = Inputs::new();
+        let file = dir.path().join("t.nodes.parquet");
+        let part = dir.path().join("nodes/line=t/part-0.parquet");
+        let mut set = OutputSet::new(&lock, &none);
+        set.stage_bytes(&file, b"bytes").unwrap();
+        set.stage_same_bytes(&part, &file).unwrap();
+        assert!(!part.exists() && !file.exists());
+        drop(set);
+        assert!(temporaries_in(&part).is_empty() && !part.exists());
+        // The paths stay claimed for the failed run: the next run writes them.
+        drop(lock);
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let mut set = OutputSet::new(&lock, &none);
+        let err = set.stage_same_bytes(&part, &file).unwrap_err().to_string();
+        assert!(err.contains("not an output of this run"), "{err}");
+        let outside = dir.path().join("../elsewhere/part-0.parquet");
+        set.stage_bytes(&file, b"bytes").unwrap();
+        assert!(set.stage_same_bytes(&outside, &file).is_err());
+        set.stage_same_bytes(&part, &file).unwrap();
+        set.commit().unwrap();
+        assert_eq!(std::fs::read(&part).unwrap(), b"bytes");
+        assert_eq!(std::fs::read(&file).unwrap(), b"bytes");
+        assert_eq!(names(part.parent().unwrap()), ["part-0.parquet"]);
+    }
+
+    fn temporaries_in(path: &Path) -> Vec<String> {
+        names(path.parent().unwrap())
+            .into_iter()
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
+    }
+
+    /// A long file written straight through, in pieces of every size (direct
+    /// writes past the first step, where the file system allows them), has
+    /// exactly the bytes written, its last partial block included.
+    #[test]
+    fn a_long_file_written_straight_through_keeps_every_byte() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("long.csv");
+        let lock = OutputLock::acquire(dir.path()).unwrap();
+        let none = Inputs::new();
+        let mut set = OutputSet::new(&lock, &none);
+        let data: Vec<u8> = (0..(3 * Writeback::STEP as usize + 12_345))
+            .map(|i| (i % 253) as u8)
+            .collect();
+        set.stage(&path, |w| {
+            let mut rest = &data[..];
+            let mut k = 1usize;
+            while !rest.is_empty() {
+                let n = (k * 7919 % 3_000_001).min(rest.len());
+                w.write_all(&rest[..n]).unwrap();
+                rest = &rest[n..];
+                k += 1;
+            }
+            Ok(())
+        })
+        .unwrap();
+        set.commit().unwrap();
+        assert!(std::fs::read(&path).unwrap() == data);
     }
 
     #[test]
