@@ -14,9 +14,7 @@
 //! the file durable (it flushes the disk's cache and the file's metadata).
 //!
 //! Where the file system refuses `O_DIRECT` (tmpfs on older kernels, some
-//! network file systems), nothing changes: every byte is written buffered;
-//! where a direct write is refused (a device with blocks larger than 4096
-//! bytes), it and the rest are written buffered.
+//! network file systems), nothing changes: every byte is written buffered.
 
 use std::fs::File;
 use std::io;
@@ -112,16 +110,7 @@ impl Direct {
             .name("trackprep-direct-write".into())
             .spawn(move || {
                 for (mut buffer, len, offset) in inbox {
-                    let bytes = &buffer.window()[..len];
-                    // A device whose blocks are larger than ALIGN refuses the
-                    // write: from here on (the flag is the file's) write buffered.
-                    let result = writer.write_all_at(bytes, offset).or_else(|e| {
-                        if e.raw_os_error() != Some(libc::EINVAL) {
-                            return Err(e);
-                        }
-                        set_direct(&writer, false)?;
-                        writer.write_all_at(bytes, offset)
-                    });
+                    let result = writer.write_all_at(&buffer.window()[..len], offset);
                     if outbox.send((buffer, result)).is_err() {
                         return;
                     }
