@@ -8,8 +8,6 @@
 pub mod ancf;
 pub mod csv;
 pub mod dataset;
-#[cfg(target_os = "linux")]
-mod direct;
 pub mod mcap;
 pub mod parquet;
 pub mod set;

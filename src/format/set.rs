@@ -38,10 +38,6 @@ pub type TempWriter = BufWriter<Writeback>;
 /// Started early, the disk writes while the run is still computing, and the
 /// final sync waits only for the last pages. It is a hint: the sync before
 /// the rename is what makes the file durable, as before.
-///
-/// Past its first [`Writeback::STEP`] bytes, a file written straight through
-/// is written with direct writes where the system allows them
-/// ([`super::direct`]), which skip the copy into the page cache.
 #[derive(Debug)]
 pub struct Writeback {
     file: NamedTempFile,
@@ -49,20 +45,6 @@ pub struct Writeback {
     position: u64,
     /// Where the range not yet handed to the kernel for writeback starts.
     started: u64,
-    /// Whether the bytes go out as direct writes.
-    direct: DirectState,
-}
-
-/// Whether a [`Writeback`] writes directly.
-#[derive(Debug)]
-enum DirectState {
-    /// Not yet: the file is written straight through, and not long yet.
-    Untried,
-    /// Every byte from an aligned offset on.
-    #[cfg(target_os = "linux")]
-    On(super::direct::Direct),
-    /// Never again (refused, or the writer went back: buffered from there on).
-    Off,
 }
 
 impl Writeback {
@@ -74,16 +56,6 @@ impl Writeback {
             file,
             position: 0,
             started: 0,
-            direct: DirectState::Untried,
-        }
-    }
-
-    /// Ends direct writing, the bytes all written and the cursor at their end.
-    fn end_direct(&mut self) -> std::io::Result<()> {
-        match std::mem::replace(&mut self.direct, DirectState::Off) {
-            #[cfg(target_os = "linux")]
-            DirectState::On(direct) => direct.finish(self.file.as_file_mut()),
-            _ => Ok(()),
         }
     }
 
@@ -110,29 +82,13 @@ impl Writeback {
         self.started = self.position;
     }
 
-    fn into_inner(mut self) -> std::io::Result<NamedTempFile> {
-        self.end_direct()?;
-        Ok(self.file)
+    fn into_inner(self) -> NamedTempFile {
+        self.file
     }
 }
 
 impl Write for Writeback {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        #[cfg(target_os = "linux")]
-        {
-            if matches!(self.direct, DirectState::Untried) && self.position >= Self::STEP {
-                self.direct = match super::direct::Direct::start(self.file.as_file(), self.position)
-                {
-                    Some(direct) => DirectState::On(direct),
-                    None => DirectState::Off,
-                };
-            }
-            if let DirectState::On(direct) = &mut self.direct {
-                direct.write(buf)?;
-                self.position += buf.len() as u64;
-                return Ok(buf.len());
-            }
-        }
         let n = self.file.write(buf)?;
         self.position += n as u64;
         self.start_writeback();
@@ -140,7 +96,6 @@ impl Write for Writeback {
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        self.end_direct()?;
         self.file.flush()
     }
 }
@@ -150,8 +105,6 @@ impl Seek for Writeback {
         // A writer that goes back to patch a header re-dirties pages that
         // may already be on their way; the final sync writes them again.
         // Writeback resumes once writing has gone a step past `started`.
-        // Direct writes end here: what follows is written buffered.
-        self.end_direct()?;
         self.position = self.file.seek(to)?;
         Ok(self.position)
     }
@@ -504,8 +457,7 @@ impl<'a> OutputSet<'a> {
         let temp = writer
             .into_inner()
             .map_err(|e| Error::io(path, e.into_error()))?
-            .into_inner()
-            .map_err(|e| Error::io(path, e))?;
+            .into_inner();
         temp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
         self.staged.push(Staged {
             temp,
@@ -829,35 +781,6 @@ mod tests {
             .into_iter()
             .filter(|n| n.ends_with(".tmp"))
             .collect()
-    }
-
-    /// A long file written straight through, in pieces of every size (direct
-    /// writes past the first step, where the file system allows them), has
-    /// exactly the bytes written, its last partial block included.
-    #[test]
-    fn a_long_file_written_straight_through_keeps_every_byte() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("long.csv");
-        let lock = OutputLock::acquire(dir.path()).unwrap();
-        let none = Inputs::new();
-        let mut set = OutputSet::new(&lock, &none);
-        let data: Vec<u8> = (0..(3 * Writeback::STEP as usize + 12_345))
-            .map(|i| (i % 253) as u8)
-            .collect();
-        set.stage(&path, |w| {
-            let mut rest = &data[..];
-            let mut k = 1usize;
-            while !rest.is_empty() {
-                let n = (k * 7919 % 3_000_001).min(rest.len());
-                w.write_all(&rest[..n]).unwrap();
-                rest = &rest[n..];
-                k += 1;
-            }
-            Ok(())
-        })
-        .unwrap();
-        set.commit().unwrap();
-        assert!(std::fs::read(&path).unwrap() == data);
     }
 
     #[test]
