@@ -8,7 +8,9 @@
 //! peer (`bench/numpy_baseline.py`) writing the same nodes as CSV and as Parquet.
 //!
 //! `cargo bench --bench build` (add `-- --km 10 --spacing 0.1 --runs 3` to change the size,
-//! `--compute-only` to stop after the compute-only figures).
+//! `--compute-only` to stop after the compute-only figures, `--csv-only` for
+//! the CSV build, the copy and the numpy + polars CSV peer side by side in
+//! each of the runs, with each run's ratios and their medians).
 //! Times are the best of the runs; peak RSS is that of the slowest-memory run.
 
 use rayon::prelude::*;
@@ -179,6 +181,11 @@ fn main() {
         return;
     }
 
+    if std::env::args().any(|a| a == "--csv-only") {
+        csv_side_by_side(runs, &input, spacing, dir.path());
+        return;
+    }
+
     // End to end through the binary, as a user runs it: read the table, write the files.
     let rate = |d: Duration| nodes as f64 / d.as_secs_f64() / 1e6;
     let mb = |b: u64| b as f64 / 1e6;
@@ -299,4 +306,92 @@ fn main() {
             }
         }
     }
+}
+
+/// The median of `values`.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        (values[n / 2 - 1] + values[n / 2]) / 2.0
+    }
+}
+
+/// The CSV build, a copy of its node file (read, write, fsync) and, with
+/// `TRACKPREP_PEER_PYTHON`, the numpy + polars peer writing the same nodes as
+/// CSV, one after the other in each of `runs` rounds, so that each round's
+/// ratios compare runs made under the same load; prints each round and the medians.
+fn csv_side_by_side(runs: usize, input: &Path, spacing: f64, dir: &Path) {
+    let out = dir.join("csv");
+    let csv_file = out.join("main_line.nodes.csv");
+    let peer_python = std::env::var_os("TRACKPREP_PEER_PYTHON");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("bench/numpy_baseline.py");
+    let (mut builds, mut copies, mut peers) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 1..=runs {
+        let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+        let build = time_build(1, input, spacing, "csv", &[], &out)
+            .time
+            .as_secs_f64();
+        let copy = best_of(1, || {
+            let to = dir.join("copy.csv");
+            let _ = std::fs::remove_file(&to);
+            std::fs::copy(&csv_file, &to).expect("copy");
+            std::fs::File::open(&to)
+                .and_then(|f| f.sync_all())
+                .expect("sync");
+        })
+        .as_secs_f64();
+        let _ = std::fs::remove_file(dir.join("copy.csv"));
+        let peer = peer_python.as_ref().map(|python| {
+            let to = dir.join("peer.csv");
+            let t = run_child(
+                Command::new(python)
+                    .arg(&script)
+                    .arg(input)
+                    .args([
+                        "--spacing",
+                        &spacing.to_string(),
+                        "--writer",
+                        "polars-csv",
+                        "--out",
+                    ])
+                    .arg(&to)
+                    .stdout(std::process::Stdio::null()),
+            )
+            .time
+            .as_secs_f64();
+            let _ = std::fs::remove_file(&to);
+            t
+        });
+        println!(
+            "round {round} (load average {}): build → nodes.csv {build:.3} s; copy {copy:.3} s: build/copy {:.2}×{}",
+            load.split_whitespace().take(3).collect::<Vec<_>>().join(" "),
+            build / copy,
+            peer.map_or(String::new(), |p| format!("; numpy + polars peer {p:.3} s: peer/build {:.1}×", p / build))
+        );
+        builds.push(build);
+        copies.push(copy);
+        if let Some(p) = peer {
+            peers.push(p);
+        }
+    }
+    let ratio = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x / y).collect::<Vec<_>>();
+    println!(
+        "median of {runs} rounds ({} bytes of nodes.csv): build {:.3} s, copy {:.3} s, build/copy {:.2}×{}",
+        size(&csv_file),
+        median(builds.clone()),
+        median(copies.clone()),
+        median(ratio(&builds, &copies)),
+        if peers.is_empty() {
+            " (peer not run: set TRACKPREP_PEER_PYTHON)".to_string()
+        } else {
+            format!(
+                ", peer {:.3} s, peer/build {:.1}×",
+                median(peers.clone()),
+                median(ratio(&peers, &builds))
+            )
+        }
+    );
 }
