@@ -3,14 +3,14 @@
 
 use crate::columns::NodeColumns;
 use crate::error::Error;
-use crate::format::csv::{write_joints, write_nodes_with_progress, WriteStats};
+use crate::format::csv::{write_joint_rows, write_nodes_with_progress, WriteStats};
 use crate::format::mcap::write::write_mcap;
 use crate::format::mcap::Compression;
 use crate::format::{Inputs, OutputLock, OutputSet};
 use crate::geometry::Track;
 use crate::input::{SettingsOverride, TrackInput};
 use crate::mesh::Mesh;
-use crate::report::JointRow;
+use crate::report::{JointLimit, JointRow};
 use std::path::{Path, PathBuf};
 
 crate::named::named_enum! {
@@ -70,8 +70,10 @@ pub struct BuildOutcome {
     pub written: Vec<PathBuf>,
     /// Rows and bytes of the node file, when CSV was written.
     pub nodes: Option<WriteStats>,
-    /// The joints, in order.
-    pub joints: Vec<JointRow>,
+    /// The joints' summary for the terminal and their worst by each
+    /// quantity, made joint by joint as the files were written (the rows
+    /// themselves are in the files, never all in memory).
+    pub joints: crate::report::JointSummary,
     /// What the user should hear about the track ([`crate::report::warnings`]).
     pub warnings: Vec<crate::report::Warning>,
     /// With the rails written: the joint where a rail kinks most, and that rail.
@@ -114,6 +116,7 @@ pub struct Build<'p> {
     output: OutputOptions,
     progress: &'p (dyn Fn(Progress) + Sync),
     irregularities: Option<std::sync::Arc<crate::irregularities::measured::Measured>>,
+    summary_joints: JointLimit,
 }
 
 /// What a [`Build`] builds.
@@ -162,6 +165,7 @@ impl Build<'static> {
             output: OutputOptions::default(),
             progress: &|_| {},
             irregularities: None,
+            summary_joints: JointLimit::Worst(10),
         }
     }
 }
@@ -223,7 +227,15 @@ impl<'p> Build<'p> {
             output: self.output,
             progress,
             irregularities: self.irregularities,
+            summary_joints: self.summary_joints,
         }
+    }
+
+    /// How many joints the outcomes' [`BuildOutcome::joints`] summary shows
+    /// (the worst 10 of each cause by default).
+    pub fn summary_joints(mut self, limit: JointLimit) -> Self {
+        self.summary_joints = limit;
+        self
     }
 
     /// Irregularities the rails carry (SPEC 8; with the rails written): the
@@ -269,6 +281,7 @@ impl<'p> Build<'p> {
                 &self.output,
                 self.progress,
                 self.irregularities.as_deref(),
+                self.summary_joints,
             )?);
         }
         let written = set.commit()?;
@@ -307,6 +320,7 @@ impl<'p> Build<'p> {
                     &self.output,
                     self.progress,
                     self.irregularities.as_deref(),
+                    self.summary_joints,
                 )
             })
             .collect()
@@ -315,9 +329,98 @@ impl<'p> Build<'p> {
 
 /// The joints report of `input`'s track, with the closures of an alignment file.
 fn joint_rows(track: &Track, input: &TrackInput) -> Vec<JointRow> {
-    let mut rows = crate::report::joint_rows(track);
-    attach_closures(&mut rows, &input.closures);
-    rows
+    JointSource::new(track, &input.closures).all().collect()
+}
+
+/// The joints report of a track, with the closures of an alignment file,
+/// made row by row wherever a writer needs them: a report of a million
+/// joints is 730 MB of rows, which no writer holds.
+#[derive(Debug, Clone, Copy)]
+pub struct JointSource<'a> {
+    track: &'a Track,
+    closures: &'a [crate::input::closure::Closure],
+}
+
+impl<'a> JointSource<'a> {
+    /// The joints of `track`, with `closures` (in order of station) on theirs.
+    pub fn new(track: &'a Track, closures: &'a [crate::input::closure::Closure]) -> Self {
+        JointSource { track, closures }
+    }
+
+    /// The track.
+    pub fn track(&self) -> &'a Track {
+        self.track
+    }
+
+    /// Number of joints.
+    pub fn len(&self) -> usize {
+        self.track.segments().len().saturating_sub(1)
+    }
+
+    /// Whether the track has no joint.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Every row, in order.
+    pub fn all(&self) -> impl Iterator<Item = JointRow> + 'a {
+        self.rows(0..self.len())
+    }
+
+    /// The rows of the joints at `positions` (0 is the first joint), in order.
+    pub fn rows(&self, positions: std::ops::Range<usize>) -> impl Iterator<Item = JointRow> + 'a {
+        let (track, segments) = (self.track, self.track.segments());
+        // Joint p starts segment p + 1: the closures the joints before
+        // the range took are those whose threshold the previous one reached.
+        let mut cursor = ClosureCursor {
+            closures: self.closures,
+        };
+        if let Some(previous) = positions.start.checked_sub(1) {
+            let station = segments[previous + 1].station_start;
+            let taken = self
+                .closures
+                .partition_point(|c| c.station - closure_tol(c.station) <= station);
+            cursor.closures = &self.closures[taken..];
+        }
+        positions.map(move |p| {
+            let mut row = crate::report::joint(track, p + 1)
+                .expect("an interior breakpoint is a joint")
+                .row();
+            cursor.attach(&mut row);
+            row
+        })
+    }
+}
+
+/// How near a joint's station is to a closure's to be its joint.
+fn closure_tol(station: f64) -> f64 {
+    1e-9 * station.abs().max(1.0)
+}
+
+/// The closures not yet put on a joint, as the joints go by in order: each
+/// closure of an alignment file goes on the joint at its station (both in
+/// order of station; a segment start is always a joint, unless the segment
+/// before it was left out as zero-length).
+struct ClosureCursor<'a> {
+    closures: &'a [crate::input::closure::Closure],
+}
+
+impl ClosureCursor<'_> {
+    /// Puts on joint `j` (the next in order) each closure at its station
+    /// (the last of several), and drops those it has passed.
+    fn attach(&mut self, j: &mut JointRow) {
+        while let Some((c, rest)) = self.closures.split_first() {
+            let (station, misfit) = (c.station, [c.distance, c.direction]);
+            let tol = closure_tol(station);
+            if j.station.is_some_and(|s| s < station - tol) {
+                break;
+            }
+            if j.station.is_some_and(|s| (s - station).abs() <= tol) {
+                j.closure = Some(misfit);
+            }
+            self.closures = rest;
+        }
+    }
 }
 
 /// A track built in memory, column by column, without writing a file: what
@@ -351,28 +454,6 @@ impl BuiltColumns {
                 .into_iter()
                 .map(|w| w.text)
                 .collect(),
-        }
-    }
-}
-
-/// Puts each closure of an alignment file on the joint at its station (both
-/// in order of station; a segment start is always a joint, unless the
-/// segment before it was left out as zero-length).
-fn attach_closures(joints: &mut [JointRow], closures: &[crate::input::closure::Closure]) {
-    let mut k = 0;
-    for c in closures {
-        let (station, misfit) = (c.station, [c.distance, c.direction]);
-        let tol = 1e-9 * station.abs().max(1.0);
-        while joints
-            .get(k)
-            .is_some_and(|j| j.station.is_some_and(|s| s < station - tol))
-        {
-            k += 1;
-        }
-        if let Some(j) = joints.get_mut(k) {
-            if j.station.is_some_and(|s| (s - station).abs() <= tol) {
-                j.closure = Some(misfit);
-            }
         }
     }
 }
@@ -454,6 +535,7 @@ fn stage_build(
     output: &OutputOptions,
     progress: &(dyn Fn(Progress) + Sync),
     irregularities: Option<&crate::irregularities::measured::Measured>,
+    summary_joints: JointLimit,
 ) -> Result<BuildOutcome, Error> {
     let paths = output_paths(&input.name, set.dir(), output);
     // Refuse a bad output path, or one another output of the run has, before the work, not after it.
@@ -472,7 +554,11 @@ fn stage_build(
         None => crate::rails::Canting::of(&track),
     };
     let mesh = Mesh::new(&track, input.settings.spacing);
-    let joints = joint_rows(&track, &input);
+    let joints = JointSource::new(&track, &input.closures);
+    let mut summary = crate::report::JointSummary::new(summary_joints);
+    for row in joints.all() {
+        summary.push(&row);
+    }
     let mut nodes = None;
     let mut paths = paths.into_iter();
     // Every format writes every node once, and so does the ANCF file.
@@ -496,7 +582,7 @@ fn stage_build(
         })?);
         offset += mesh.len() as u64;
         set.stage(&joints_path, |w| {
-            write_joints(&joints, w).map_err(|e| Error::io(&joints_path, e))
+            write_joint_rows(joints.all(), w).map_err(|e| Error::io(&joints_path, e))
         })?;
         if output.rails {
             let (rails_path, rail_joints_path) = (
@@ -556,7 +642,8 @@ fn stage_build(
                 .map_err(|e| Error::io(&nodes_path, e))
         })?;
         set.stage(&joints_path, |w| {
-            crate::format::parquet::write_joints(&joints, w).map_err(|e| Error::io(&joints_path, e))
+            crate::format::parquet::write_joint_rows(joints.all(), w)
+                .map_err(|e| Error::io(&joints_path, e))
         })?;
         if output.rails {
             let (rails_path, rail_joints_path) = (
@@ -594,7 +681,7 @@ fn stage_build(
         input,
         written: Vec::new(),
         nodes,
-        joints,
+        joints: summary,
         warnings: crate::report::warnings(&track),
         worst_rail_kink: match output.rails {
             true => crate::rails::worst_kink(&track, &canting),

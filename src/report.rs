@@ -175,55 +175,197 @@ fn severity(j: &JointRow) -> [f64; 3] {
 /// order of s), so that joints where only the profile changes — where the
 /// Frenet bank angle jumps by π/2 — do not crowd out the spiral joints.
 pub fn summary(joints: &[JointRow], limit: JointLimit) -> String {
-    let mut text = String::new();
-    if joints.is_empty() {
-        text.push_str("(no joints: the table has a single segment)\n");
-        return text;
+    let mut summary = JointSummary::new(limit);
+    for j in joints {
+        summary.push(j);
     }
-    match limit {
-        JointLimit::Worst(n) if joints.len() > n => {
-            let mut causes: Vec<String> = joints.iter().map(cause).collect();
-            causes.sort();
-            causes.dedup();
-            // Joints that change the plan or the cant first: they are what transitions are for.
-            causes.sort_by_key(|c| (!c.contains("horizontal"), !c.contains("cant"), c.clone()));
-            for c in causes {
-                let mut group: Vec<&JointRow> = joints.iter().filter(|j| cause(j) == c).collect();
-                let count = group.len();
-                group.sort_by(|a, b| {
-                    severity(b)
-                        .partial_cmp(&severity(a))
-                        .unwrap_or(std::cmp::Ordering::Equal)
-                });
-                group.truncate(n);
-                group.sort_by(|a, b| a.s.total_cmp(&b.s));
-                let shown = match group.len() {
-                    k if k == count => format!("{count} {}", plural(count, "joint", "joints")),
-                    k => format!(
-                        "{count} joints, the {k} worst by |Δφ_frenet|, |Δτ_frenet|, |Δv_track|"
-                    ),
-                };
-                text.push_str(&format!("{c} changes: {shown}\n"));
-                text.push_str(&table(&group));
-                text.push('\n');
+    summary.text()
+}
+
+/// The [`summary`] of a report and its worst joint by each quantity, made
+/// joint by joint: it holds the worst joints of each cause, not all of them
+/// (only [`JointLimit::All`], which prints every joint, holds every row).
+#[derive(Debug, Clone)]
+pub struct JointSummary {
+    limit: JointLimit,
+    count: usize,
+    flips: usize,
+    /// The joints so far while there are no more than the limit: the table
+    /// lists them all then.
+    held: Vec<JointRow>,
+    /// Per cause, in name order: how many joints, and the worst kept.
+    groups: std::collections::BTreeMap<String, Group>,
+    worst: [Option<crate::convert::WorstJoint>; Q::COUNT],
+}
+
+#[derive(Debug, Clone, Default)]
+struct Group {
+    count: usize,
+    kept: std::collections::BinaryHeap<Ranked>,
+}
+
+/// A joint kept as one of its cause's worst; the greatest is the mildest
+/// kept (smallest severity, then the latest): the one the next worse joint
+/// replaces.
+#[derive(Debug, Clone)]
+struct Ranked {
+    severity: [f64; 3],
+    order: usize,
+    row: JointRow,
+}
+
+impl Ranked {
+    fn key(&self) -> impl Ord + '_ {
+        let [a, b, c] = self.severity.map(Milder);
+        (a, b, c, self.order)
+    }
+}
+
+/// A severity ordered mildest last, as the summary's stable sort by
+/// decreasing severity leaves them.
+#[derive(Debug, Clone, Copy)]
+struct Milder(f64);
+
+impl PartialEq for Milder {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+impl Eq for Milder {}
+impl PartialOrd for Milder {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Milder {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.0.total_cmp(&self.0)
+    }
+}
+
+impl PartialEq for Ranked {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+impl Eq for Ranked {}
+impl PartialOrd for Ranked {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Ranked {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.key().cmp(&other.key())
+    }
+}
+
+impl JointSummary {
+    /// An empty summary that will show `limit` joints.
+    pub fn new(limit: JointLimit) -> JointSummary {
+        JointSummary {
+            limit,
+            count: 0,
+            flips: 0,
+            held: Vec::new(),
+            groups: Default::default(),
+            worst: [None; Q::COUNT],
+        }
+    }
+
+    /// Adds the next joint (in order of s).
+    pub fn push(&mut self, j: &JointRow) {
+        self.count += 1;
+        self.flips += usize::from(frenet_turns_vertical(j));
+        for q in Q::ALL {
+            self.worst[q.index()] = crate::convert::worse_joint(self.worst[q.index()], j, q);
+        }
+        let n = match self.limit {
+            JointLimit::All => {
+                self.held.push(*j);
+                return;
             }
+            JointLimit::Worst(n) => n,
+        };
+        if self.count <= n {
+            self.held.push(*j);
+        } else if !self.held.is_empty() {
+            self.held = Vec::new();
+        }
+        let c = cause(j);
+        let group = match self.groups.get_mut(&c) {
+            Some(g) => g,
+            None => self.groups.entry(c).or_default(),
+        };
+        group.count += 1;
+        let ranked = Ranked {
+            severity: severity(j),
+            order: self.count,
+            row: *j,
+        };
+        if group.kept.len() < n {
+            group.kept.push(ranked);
+        } else if group.kept.peek().is_some_and(|mildest| ranked < *mildest) {
+            group.kept.pop();
+            group.kept.push(ranked);
+        }
+    }
+
+    /// How many joints were added.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// The joint with the largest |jump| of `q` ([`crate::convert::worst_joint`]).
+    pub fn worst(&self, q: Q) -> Option<crate::convert::WorstJoint> {
+        self.worst[q.index()]
+    }
+
+    /// The summary's text, as [`summary`] gives it for the same joints.
+    pub fn text(&self) -> String {
+        let mut text = String::new();
+        if self.count == 0 {
+            text.push_str("(no joints: the table has a single segment)\n");
+            return text;
+        }
+        match self.limit {
+            JointLimit::Worst(n) if self.count > n => {
+                let mut causes: Vec<&String> = self.groups.keys().collect();
+                // Joints that change the plan or the cant first: they are what transitions are for.
+                causes.sort_by_key(|c| (!c.contains("horizontal"), !c.contains("cant"), *c));
+                for c in causes {
+                    let g = &self.groups[c];
+                    let mut group: Vec<&JointRow> = g.kept.iter().map(|r| &r.row).collect();
+                    group.sort_by(|a, b| a.s.total_cmp(&b.s));
+                    let count = g.count;
+                    let shown = match group.len() {
+                        k if k == count => format!("{count} {}", plural(count, "joint", "joints")),
+                        k => format!(
+                            "{count} joints, the {k} worst by |Δφ_frenet|, |Δτ_frenet|, |Δv_track|"
+                        ),
+                    };
+                    text.push_str(&format!("{c} changes: {shown}\n"));
+                    text.push_str(&table(&group));
+                    text.push('\n');
+                }
+                text.push_str(&format!(
+                    "{} joints in all; every one: --summary-joints all, or the joints file\n",
+                    self.count
+                ));
+            }
+            _ => text.push_str(&table(&self.held.iter().collect::<Vec<_>>())),
+        }
+        let flips = self.flips;
+        if flips > 0 {
             text.push_str(&format!(
-                "{} joints in all; every one: --summary-joints all, or the joints file\n",
-                joints.len()
+                "note: {flips} {} a tangent on both sides where C_V changes (a vertical curve \
+                 on straight track): φ_frenet jumps by π/2 there because the Frenet frame turns \
+                 vertical (SPEC section 2), not because of the horizontal geometry\n",
+                plural(flips, "joint has", "joints have"),
             ));
         }
-        _ => text.push_str(&table(&joints.iter().collect::<Vec<_>>())),
+        text
     }
-    let flips = joints.iter().filter(|j| frenet_turns_vertical(j)).count();
-    if flips > 0 {
-        text.push_str(&format!(
-            "note: {flips} {} a tangent on both sides where C_V changes (a vertical curve \
-             on straight track): φ_frenet jumps by π/2 there because the Frenet frame turns \
-             vertical (SPEC section 2), not because of the horizontal geometry\n",
-            plural(flips, "joint has", "joints have"),
-        ));
-    }
-    text
 }
 
 /// `n` and `one` or `many` after it: `1 segment`, `3 segments`.

@@ -2,7 +2,7 @@
 
 use super::{OutputArgs, SettingsArgs};
 use crate::build::{Build, Built, Progress};
-use crate::report::{summary, JointLimit};
+use crate::report::JointLimit;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -106,7 +106,8 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
         .overrides(overrides)
         .alignment(args.alignment.as_deref())
         .output(output)
-        .progress(&report);
+        .progress(&report)
+        .summary_joints(args.joints);
     if let Some(dir) = &args.out {
         build = build.out_dir(dir);
     }
@@ -163,7 +164,7 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
             text.push_str(table);
         }
         text.push('\n');
-        text.push_str(&summary(&outcome.joints, args.joints));
+        text.push_str(&outcome.joints.text());
         if let Some((joint, rail)) = &outcome.worst_rail_kink {
             text.push_str(&crate::rails::kink_summary(joint, *rail));
         }

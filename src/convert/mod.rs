@@ -260,7 +260,7 @@ pub fn convert_file(
         Converted {
             segments: outcome.segments,
             length: outcome.length,
-            worst: worst_joint(&outcome.joints, options.worst),
+            worst: outcome.joints.worst(options.worst),
             fit,
             written,
             warnings: outcome.warnings.into_iter().map(|w| (None, w)).collect(),
@@ -286,7 +286,7 @@ fn convert_alignments(
     let (tracks, alignments) =
         crate::input::read_tracks(path, &options.overrides, None).map_err(fail)?;
     let mut set = OutputSet::new(lock, inputs);
-    let (mut segments, mut length, mut joints) = (0, 0.0, Vec::new());
+    let (mut segments, mut length, mut worst) = (0, 0.0, None);
     let mut warnings = Vec::new();
     let outcomes = Build::of_inputs(tracks)
         .output(options.output.clone())
@@ -310,7 +310,7 @@ fn convert_alignments(
                 .chain(closure)
                 .map(|w| (name.clone(), w)),
         );
-        joints.extend(outcome.joints);
+        worst = WorstJoint::worse(worst, outcome.joints.worst(options.worst));
     }
     let written = set.commit().map_err(fail)?;
     Ok((
@@ -318,7 +318,7 @@ fn convert_alignments(
         Converted {
             segments,
             length,
-            worst: worst_joint(&joints, options.worst),
+            worst,
             fit: None,
             written,
             warnings,
@@ -335,28 +335,42 @@ const FRENET_QUANTITIES: [Q; 4] = [Q::PhiFrenet, Q::TauFrenet, Q::NZ, Q::Balance
 /// φ_frenet at each) would hide every spiral joint, so they count only
 /// where the track has no other joint.
 pub fn worst_joint(joints: &[JointRow], quantity: Q) -> Option<WorstJoint> {
+    joints
+        .iter()
+        .fold(None, |worst, j| worse_joint(worst, j, quantity))
+}
+
+/// [`worst_joint`] one joint at a time: `worst` so far, or `j` where it is worse.
+pub fn worse_joint(worst: Option<WorstJoint>, j: &JointRow, quantity: Q) -> Option<WorstJoint> {
     let frenet = FRENET_QUANTITIES.contains(&quantity);
-    let mut worst: Option<WorstJoint> = None;
-    for j in joints {
-        let Some(jump) = j.jump(quantity) else {
-            continue;
-        };
-        let frenet_vertical = frenet && crate::report::frenet_turns_vertical(j);
-        let better = match worst {
-            None => true,
-            Some(w) if w.frenet_vertical != frenet_vertical => w.frenet_vertical,
-            Some(w) => jump.abs() > w.jump.abs(),
-        };
-        if better {
-            worst = Some(WorstJoint {
-                index: j.index,
-                s: j.s,
-                jump,
-                frenet_vertical,
-            });
+    let Some(jump) = j.jump(quantity) else {
+        return worst;
+    };
+    let candidate = WorstJoint {
+        index: j.index,
+        s: j.s,
+        jump,
+        frenet_vertical: frenet && crate::report::frenet_turns_vertical(j),
+    };
+    WorstJoint::worse(worst, Some(candidate))
+}
+
+impl WorstJoint {
+    /// The worse of two (`a` where they are equal): the worst joint of two
+    /// stretches of joints from the worst of each, the earlier stretch first.
+    pub fn worse(a: Option<WorstJoint>, b: Option<WorstJoint>) -> Option<WorstJoint> {
+        match (a, b) {
+            (None, b) => b,
+            (a, None) => a,
+            (Some(w), Some(c)) => {
+                let better = match w.frenet_vertical != c.frenet_vertical {
+                    true => w.frenet_vertical,
+                    false => c.jump.abs() > w.jump.abs(),
+                };
+                Some(if better { c } else { w })
+            }
         }
     }
-    worst
 }
 
 /// The segment table in SI columns, with `#` comment lines saying where it

@@ -164,6 +164,14 @@ pub fn joint_values(joints: &[JointRow], column: JointColumn) -> JointValues {
 
 /// Writes the discontinuity report.
 pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<WriteStats> {
+    write_joint_rows(joints.iter().copied(), out)
+}
+
+/// [`write_joints`] from the rows as they come (they need not all be held).
+pub fn write_joint_rows(
+    joints: impl Iterator<Item = JointRow>,
+    out: &mut dyn Write,
+) -> io::Result<WriteStats> {
     // Written in pieces of about 1 MB: a report of a million joints is 700 MB of text.
     const PIECE: usize = 1 << 20;
     let header = joint_header();
@@ -171,8 +179,10 @@ pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<Writ
     text.extend_from_slice(header.as_bytes());
     text.push(b'\n');
     let mut bytes = 0u64;
+    let mut rows = 0;
     for j in joints {
-        push_joint_row(&mut text, j);
+        push_joint_row(&mut text, &j);
+        rows += 1;
         if text.len() >= PIECE {
             out.write_all(&text)?;
             bytes += text.len() as u64;
@@ -181,10 +191,7 @@ pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<Writ
     }
     out.write_all(&text)?;
     bytes += text.len() as u64;
-    Ok(WriteStats {
-        rows: joints.len(),
-        bytes,
-    })
+    Ok(WriteStats { rows, bytes })
 }
 
 /// What a CSV file written by trackprep is, by its header.

@@ -435,7 +435,21 @@ pub fn write_nodes(
 
 /// Writes the joints report to `out` as one row group.
 pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Result<WriteStats> {
-    let columns = joint_columns(joints);
+    write_joint_rows(joints.iter().copied(), out)
+}
+
+/// Joints fed to the column writers at a time: a multiple of the writers'
+/// batch of 1024 values, so that their pages and statistics are those of
+/// one call with every value.
+const JOINT_BATCH: usize = 4096;
+
+/// [`write_joints`] from the rows as they come: every column's writer is
+/// open at once and fed [`JOINT_BATCH`] joints at a time, so memory holds
+/// the columns' compressed pages (the row group's bytes), not the rows.
+pub fn write_joint_rows(
+    joints: impl Iterator<Item = JointRow>,
+    out: &mut (dyn Write + Send),
+) -> io::Result<WriteStats> {
     let fields = joint_fields();
     let mut metadata = vec![KeyValue::new(
         "trackprep.file".to_string(),
@@ -467,42 +481,83 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
         ));
     }
     let mut writer = file_writer(out, Table::Joints.name(), fields.clone(), metadata)?;
-    let (schema, props) = (writer.schema_descr(), writer.properties());
-    let encoded: Vec<_> = columns
-        .iter()
-        .zip(&fields)
+    let (schema, props) = (writer.schema_descr(), writer.properties().clone());
+    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); fields.len()];
+    let mut columns: Vec<ColumnWriter<'_>> = outs
+        .iter_mut()
         .enumerate()
-        .map(|(i, ((_, values), field))| {
-            let optional = is_optional(field);
-            encode_column(schema.column(i), props, |col| match values {
-                JointValues::Index(v) => {
-                    let v: Vec<i64> = v.iter().map(|&i| i as i64).collect();
-                    get_typed_column_writer_mut::<Int64Type>(col)
-                        .write_batch(&v, None, None)
-                        .map(|_| ())
-                }
-                JointValues::Number(v) => {
-                    write_doubles(get_typed_column_writer_mut(col), v, optional)
-                }
-                JointValues::Text(v) => {
-                    let present: Vec<ByteArray> = v
-                        .iter()
-                        .flatten()
-                        .map(|t| ByteArray::from(t.as_str()))
-                        .collect();
-                    let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
-                    get_typed_column_writer_mut::<ByteArrayType>(col)
-                        .write_batch(&present, optional.then_some(&levels[..]), None)
-                        .map(|_| ())
-                }
+        .map(|(i, out)| {
+            get_column_writer(
+                schema.column(i),
+                props.clone(),
+                Box::new(CrcPageWriter {
+                    out,
+                    scratch: Vec::new(),
+                }),
+            )
+        })
+        .collect();
+    let optional: Vec<bool> = fields.iter().map(|f| is_optional(f)).collect();
+    let (mut rows, mut batch) = (0, Vec::with_capacity(JOINT_BATCH));
+    let mut joints = joints.peekable();
+    while joints.peek().is_some() {
+        batch.clear();
+        batch.extend(joints.by_ref().take(JOINT_BATCH));
+        rows += batch.len();
+        for ((col, (_, values)), &optional) in
+            columns.iter_mut().zip(joint_columns(&batch)).zip(&optional)
+        {
+            write_joint_values(col, &values, optional).map_err(io_error)?;
+        }
+    }
+    let encoded: Vec<_> = columns
+        .into_iter()
+        .map(|col| col.close())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(io_error)?
+        .into_iter()
+        .zip(outs)
+        .map(|(close, out)| {
+            Ok(EncodedColumn {
+                crc: crc32fast::hash(&out),
+                bytes: Bytes::from(out),
+                close,
             })
         })
         .collect();
     let crcs = vec![append_row_group(&mut writer, encoded)?];
     Ok(WriteStats {
-        rows: joints.len(),
+        rows,
         bytes: finish(writer, &crcs)?,
     })
+}
+
+/// Writes one joints column's values to its column writer.
+fn write_joint_values(
+    col: &mut ColumnWriter<'_>,
+    values: &JointValues,
+    optional: bool,
+) -> Result<(), ParquetError> {
+    match values {
+        JointValues::Index(v) => {
+            let v: Vec<i64> = v.iter().map(|&i| i as i64).collect();
+            get_typed_column_writer_mut::<Int64Type>(col)
+                .write_batch(&v, None, None)
+                .map(|_| ())
+        }
+        JointValues::Number(v) => write_doubles(get_typed_column_writer_mut(col), v, optional),
+        JointValues::Text(v) => {
+            let present: Vec<ByteArray> = v
+                .iter()
+                .flatten()
+                .map(|t| ByteArray::from(t.as_str()))
+                .collect();
+            let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
+            get_typed_column_writer_mut::<ByteArrayType>(col)
+                .write_batch(&present, optional.then_some(&levels[..]), None)
+                .map(|_| ())
+        }
+    }
 }
 
 /// The tables trackprep writes as Parquet.

@@ -201,7 +201,7 @@ fn strip(points: Vec<Vec3>, color: Color) -> Line {
 /// places them) as line strips through the same nodes (SPEC section 7).
 pub fn scene(
     track: &Track,
-    joints: &[JointRow],
+    joints: impl Iterator<Item = JointRow>,
     line: &[Node],
     t0: u64,
     rails: Option<&crate::rails::Canting>,

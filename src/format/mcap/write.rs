@@ -154,7 +154,7 @@ pub struct McapOptions<'a> {
 /// or past it; memory stays bounded by a few chunks per worker.
 pub fn write_mcap(
     mesh: &Mesh<'_>,
-    joints: &[JointRow],
+    joints: &crate::build::JointSource<'_>,
     input: &TrackInput,
     options: McapOptions<'_>,
     path: &Path,
@@ -233,7 +233,7 @@ pub fn write_mcap(
     let t0 = 0;
     let mut builder = ChunkBuilder::default();
     let line = sample(thinned(mesh.len(), MAX_LINE_POINTS));
-    let scene = super::scene::scene(mesh.track(), joints, &line, t0, options.rails);
+    let scene = super::scene::scene(mesh.track(), joints.all(), &line, t0, options.rails);
     builder.message(scene_ch, 0, t0, json_into(&scene));
     drop(scene);
     let poses = sample(thinned(mesh.len(), MAX_POSES));
@@ -255,6 +255,8 @@ pub fn write_mcap(
     // Each joint goes just before the first node at or past it: a chunk
     // takes the joints up to its last node, the last chunk all that are left.
     let mut last = Vec::new();
+    // Joint p starts segment p + 1, at that segment's s.
+    let joint_starts = &mesh.track().segments()[1.min(mesh.track().segments().len())..];
     let joint_ends: Vec<usize> = ranges
         .iter()
         .enumerate()
@@ -264,7 +266,7 @@ pub fn write_mcap(
             }
             last.clear();
             mesh.nodes_into(r.end - 1..r.end, &mut last);
-            joints.partition_point(|j| j.s <= last[0].state.s)
+            joint_starts.partition_point(|seg| seg.s_start <= last[0].state.s)
         })
         .collect();
     let mut stats = McapStats::default();
@@ -287,11 +289,11 @@ pub fn write_mcap(
                 builder,
                 compressor,
             } = worker;
+            let mut rows = joints.rows(next..end).peekable();
             let mut add_joints_to = |builder: &mut ChunkBuilder, s: f64| {
-                while next < end && joints[next].s <= s {
-                    let j = &joints[next];
+                while let Some(j) = rows.next_if(|j| j.s <= s) {
                     builder.message(joints_ch, next as u32, log_time(j.s, origin), |out| {
-                        encode_joint(encoding, j, out)
+                        encode_joint(encoding, &j, out)
                     });
                     next += 1;
                 }
