@@ -481,22 +481,8 @@ pub fn write_joint_rows(
         ));
     }
     let mut writer = file_writer(out, Table::Joints.name(), fields.clone(), metadata)?;
-    let (schema, props) = (writer.schema_descr(), writer.properties().clone());
     let mut outs: Vec<Vec<u8>> = vec![Vec::new(); fields.len()];
-    let mut columns: Vec<ColumnWriter<'_>> = outs
-        .iter_mut()
-        .enumerate()
-        .map(|(i, out)| {
-            get_column_writer(
-                schema.column(i),
-                props.clone(),
-                Box::new(CrcPageWriter {
-                    out,
-                    scratch: Vec::new(),
-                }),
-            )
-        })
-        .collect();
+    let mut columns = open_columns(&writer, &mut outs);
     let optional: Vec<bool> = fields.iter().map(|f| is_optional(f)).collect();
     let (mut rows, mut batch) = (0, Vec::with_capacity(JOINT_BATCH));
     let mut joints = joints.peekable();
@@ -510,11 +496,51 @@ pub fn write_joint_rows(
             write_joint_values(col, &values, optional).map_err(io_error)?;
         }
     }
-    let encoded: Vec<_> = columns
+    let encoded = encoded_columns(close_columns(columns)?, outs);
+    let crcs = vec![append_row_group(&mut writer, encoded)?];
+    Ok(WriteStats {
+        rows,
+        bytes: finish(writer, &crcs)?,
+    })
+}
+
+/// A writer for each of `writer`'s columns, all open at once, each writing
+/// its pages into its own `outs` entry: a row group fed batch by batch
+/// (batches of a multiple of 1024 rows give the pages of one call).
+fn open_columns<'a>(
+    writer: &SerializedFileWriter<&mut (dyn Write + Send)>,
+    outs: &'a mut [Vec<u8>],
+) -> Vec<ColumnWriter<'a>> {
+    let (schema, props) = (writer.schema_descr(), writer.properties());
+    outs.iter_mut()
+        .enumerate()
+        .map(|(i, out)| {
+            get_column_writer(
+                schema.column(i),
+                props.clone(),
+                Box::new(CrcPageWriter {
+                    out,
+                    scratch: Vec::new(),
+                }),
+            )
+        })
+        .collect()
+}
+
+/// Closes the writers of [`open_columns`].
+fn close_columns(columns: Vec<ColumnWriter<'_>>) -> io::Result<Vec<ColumnCloseResult>> {
+    columns
         .into_iter()
-        .map(|col| col.close())
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(io_error)?
+        .map(|col| col.close().map_err(io_error))
+        .collect()
+}
+
+/// The closed columns with their bytes, for [`append_row_group`].
+fn encoded_columns(
+    closed: Vec<ColumnCloseResult>,
+    outs: Vec<Vec<u8>>,
+) -> Vec<Result<EncodedColumn, ParquetError>> {
+    closed
         .into_iter()
         .zip(outs)
         .map(|(close, out)| {
@@ -524,12 +550,7 @@ pub fn write_joint_rows(
                 close,
             })
         })
-        .collect();
-    let crcs = vec![append_row_group(&mut writer, encoded)?];
-    Ok(WriteStats {
-        rows,
-        bytes: finish(writer, &crcs)?,
-    })
+        .collect()
 }
 
 /// Writes one joints column's values to its column writer.
@@ -657,29 +678,32 @@ pub fn write_rail_joints(
     out: &mut (dyn Write + Send),
 ) -> io::Result<WriteStats> {
     use crate::columns::rails::RAIL_JOINT_COLUMNS;
-    let joints: Vec<_> = crate::rails::rail_joints(track, canting).collect();
     let metadata = rail_metadata(
         Table::RailJoints,
         crate::columns::rails::joint_column_info(),
     );
     let mut writer = file_writer(out, Table::RailJoints.name(), rail_joint_fields(), metadata)?;
-    let (schema, props) = (writer.schema_descr(), writer.properties());
-    let mut encoded = Vec::with_capacity(RAIL_JOINT_COLUMNS.len() + 1);
-    let index: Vec<i64> = joints.iter().map(|j| j.index as i64).collect();
-    encoded.push(encode_column(schema.column(0), props, |col| {
-        get_typed_column_writer_mut::<Int64Type>(col)
+    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); RAIL_JOINT_COLUMNS.len() + 1];
+    let mut columns = open_columns(&writer, &mut outs);
+    let (mut rows, mut batch) = (0, Vec::with_capacity(JOINT_BATCH));
+    let mut joints = crate::rails::rail_joints(track, canting).peekable();
+    while joints.peek().is_some() {
+        batch.clear();
+        batch.extend(joints.by_ref().take(JOINT_BATCH));
+        rows += batch.len();
+        let index: Vec<i64> = batch.iter().map(|j| j.index as i64).collect();
+        get_typed_column_writer_mut::<Int64Type>(&mut columns[0])
             .write_batch(&index, None, None)
-            .map(|_| ())
-    }));
-    for (i, c) in RAIL_JOINT_COLUMNS.iter().enumerate() {
-        let values: Vec<f64> = joints.iter().map(|j| (c.value)(j)).collect();
-        encoded.push(encode_column(schema.column(i + 1), props, |col| {
-            write_doubles(get_typed_column_writer_mut(col), &values, false)
-        }));
+            .map_err(io_error)?;
+        for (col, c) in columns[1..].iter_mut().zip(&RAIL_JOINT_COLUMNS) {
+            let values: Vec<f64> = batch.iter().map(|j| (c.value)(j)).collect();
+            write_doubles(get_typed_column_writer_mut(col), &values, false).map_err(io_error)?;
+        }
     }
+    let encoded = encoded_columns(close_columns(columns)?, outs);
     let crcs = vec![append_row_group(&mut writer, encoded)?];
     Ok(WriteStats {
-        rows: joints.len(),
+        rows,
         bytes: finish(writer, &crcs)?,
     })
 }
