@@ -2,9 +2,8 @@
 
 use crate::columns::Q;
 use crate::diff::gate::parse_quantity_value;
-use crate::diff::read::read_report_of;
 use crate::diff::render::{render_to, Format};
-use crate::diff::{diff, FailOn, Options, Tolerances, QUANTITY_COUNT};
+use crate::diff::{diff_files, FailOn, Options, Tolerances, QUANTITY_COUNT};
 use crate::error::{EXIT_FAILURE, EXIT_OK};
 use clap::Args;
 use std::path::PathBuf;
@@ -107,9 +106,17 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode, crate::Error> {
         rails: args.rails,
         max_rail_kink: args.max_rail_kink,
     };
-    let old = read_report_of(&args.old, args.alignment.as_deref())?;
-    let new = read_report_of(&args.new, args.alignment.as_deref())?;
-    let outcome = diff(&old, &new, &options)?;
+    let every_joint = args.format == Format::Json;
+    let (outcome, note) = diff_files(
+        &args.old,
+        &args.new,
+        args.alignment.as_deref(),
+        &options,
+        every_joint,
+    )?;
+    if let Some(note) = note {
+        note!("trackprep: note: {note}");
+    }
     super::write_out(|w| render_to(&outcome, args.format, w))?;
     Ok(ExitCode::from(if outcome.failed() {
         EXIT_FAILURE

@@ -178,22 +178,149 @@ impl JointDiff {
 /// Every joint of either report, in increasing s.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Comparison {
-    /// One entry per joint: matched pairs, added and removed joints.
+    /// One entry per joint: matched pairs, added and removed joints. A
+    /// comparison of streams ([`compare_rows`]) keeps only the joints it
+    /// is told to (those that changed or fail); the counts are of all.
     pub joints: Vec<JointDiff>,
+    /// Per status (unchanged, changed, added, removed): how many joints have it.
+    pub counts: [usize; 4],
+    /// How many joints the old and the new report have.
+    pub sides: [usize; 2],
 }
 
 impl Comparison {
     /// How many joints have `status`.
     pub fn count(&self, status: JointStatus) -> usize {
-        self.joints.iter().filter(|j| j.status() == status).count()
+        self.counts[status as usize]
+    }
+
+    /// How many joints in all, of either report.
+    pub fn total(&self) -> usize {
+        self.counts.iter().sum()
     }
 
     /// Whether nothing changed: every joint matched and unchanged.
     pub fn is_unchanged(&self) -> bool {
-        self.joints
-            .iter()
-            .all(|j| j.status() == JointStatus::Unchanged)
+        self.count(JointStatus::Unchanged) == self.total()
     }
+
+    /// Counts `j` and keeps it if `keep` says so.
+    fn push(&mut self, j: JointDiff, keep: &dyn Fn(&JointDiff) -> bool) {
+        self.counts[j.status() as usize] += 1;
+        self.sides[0] += usize::from(j.old.is_some());
+        self.sides[1] += usize::from(j.new.is_some());
+        if keep(&j) {
+            self.joints.push(j);
+        }
+    }
+}
+
+/// A report whose joints do not come in increasing s: [`compare_rows`]
+/// stops at the first such joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unsorted {
+    /// Which report: 0 the old one, 1 the new one.
+    pub side: usize,
+    /// The joint's s [m], and that of the joint before it.
+    pub s: [f64; 2],
+}
+
+/// The next two joints of a report as it is read, checked for increasing s.
+struct Window<'r, E> {
+    rows: &'r mut dyn FnMut() -> Result<Option<JointRow>, E>,
+    ahead: std::collections::VecDeque<JointRow>,
+    last: Option<f64>,
+    side: usize,
+}
+
+/// Why [`compare_rows`] stopped.
+#[derive(Debug)]
+pub enum Stopped<E> {
+    /// A report's joints are not in increasing s.
+    Unsorted(Unsorted),
+    /// A report could not be read.
+    Error(E),
+}
+
+impl<E> Window<'_, E> {
+    /// Joint `k` ahead (0 the next), reading as needed.
+    fn peek(&mut self, k: usize) -> Result<Option<JointRow>, Stopped<E>> {
+        while self.ahead.len() <= k {
+            let Some(row) = (self.rows)().map_err(Stopped::Error)? else {
+                return Ok(None);
+            };
+            if let Some(last) = self.last.filter(|&last| row.s < last) {
+                return Err(Stopped::Unsorted(Unsorted {
+                    side: self.side,
+                    s: [row.s, last],
+                }));
+            }
+            self.last = Some(row.s);
+            self.ahead.push_back(row);
+        }
+        Ok(self.ahead.get(k).copied())
+    }
+
+    fn pop(&mut self) -> JointRow {
+        self.ahead.pop_front().expect("peeked")
+    }
+}
+
+/// [`compare`] of two reports read joint by joint (`old_rows`, `new_rows`
+/// give their joints in turn, `None` at the end), in one pass: memory holds
+/// the joints `keep` keeps, not the reports. Stops, with the joint, at a
+/// report whose joints do not come in increasing s.
+pub fn compare_rows<E>(
+    old: &Report,
+    old_rows: &mut dyn FnMut() -> Result<Option<JointRow>, E>,
+    new_rows: &mut dyn FnMut() -> Result<Option<JointRow>, E>,
+    tol: &Tolerances,
+    s_tol: f64,
+    keep: &dyn Fn(&JointDiff) -> bool,
+) -> Result<Comparison, Stopped<E>> {
+    let window = |rows, side| Window {
+        rows,
+        ahead: Default::default(),
+        last: None,
+        side,
+    };
+    let (mut a, mut b) = (window(old_rows, 0), window(new_rows, 1));
+    let mut out = Comparison::default();
+    let alone = |old: Option<JointRow>, new: Option<JointRow>| JointDiff {
+        old,
+        new,
+        left_kind_changed: false,
+        right_kind_changed: false,
+        changes: Vec::new(),
+    };
+    loop {
+        let (Some(x), Some(y)) = (a.peek(0)?, b.peek(0)?) else {
+            break;
+        };
+        let d = (x.s - y.s).abs();
+        let joint = if d <= s_tol {
+            if b.peek(1)?.is_some_and(|n| (n.s - x.s).abs() < d) {
+                alone(None, Some(b.pop()))
+            } else if a.peek(1)?.is_some_and(|o| (o.s - y.s).abs() < d) {
+                alone(Some(a.pop()), None)
+            } else {
+                let (o, n) = (a.pop(), b.pop());
+                matched(&o, &n, old, tol)
+            }
+        } else if x.s < y.s {
+            alone(Some(a.pop()), None)
+        } else {
+            alone(None, Some(b.pop()))
+        };
+        out.push(joint, keep);
+    }
+    while a.peek(0)?.is_some() {
+        out.push(alone(Some(a.pop()), None), keep);
+    }
+    while b.peek(0)?.is_some() {
+        out.push(alone(None, Some(b.pop())), keep);
+    }
+    Ok(out)
 }
 
 /// Matches the joints of `old` and `new` on s and compares every quantity both have.
@@ -237,7 +364,11 @@ pub fn compare(old: &Report, new: &Report, tol: &Tolerances, s_tol: f64) -> Comp
     }
     joints.extend(a[i..].iter().map(|o| alone(Some(o), None)));
     joints.extend(b[j..].iter().map(|n| alone(None, Some(n))));
-    Comparison { joints }
+    let mut comparison = Comparison::default();
+    for j in joints {
+        comparison.push(j, &|_| true);
+    }
+    comparison
 }
 
 /// The differences between two joints at the same place.
@@ -294,6 +425,45 @@ mod tests {
             quantities: [true; QUANTITY_COUNT],
             joints,
             worst_rail_kink: None,
+        }
+    }
+
+    fn rows(r: &Report) -> impl FnMut() -> Result<Option<JointRow>, ()> {
+        let mut it = r.joints.clone().into_iter();
+        move || Ok(it.next())
+    }
+
+    #[test]
+    fn the_merge_of_streams_keeps_what_it_is_told_and_counts_every_joint() {
+        let old = report(vec![joint(1, 10.0), joint(2, 20.0), joint(3, 30.0)]);
+        let mut changed = joint(2, 20.0);
+        changed.values[0][1] = Some(5.0);
+        let new = report(vec![joint(1, 10.0), changed, joint(3, 40.0)]);
+        let tol = Tolerances::default();
+        let full = compare(&old, &new, &tol, 1e-6);
+        let keep = |j: &JointDiff| j.status() != JointStatus::Unchanged;
+        let streamed =
+            compare_rows(&old, &mut rows(&old), &mut rows(&new), &tol, 1e-6, &keep).unwrap();
+        assert_eq!(streamed.counts, full.counts);
+        assert_eq!(streamed.counts, [1, 1, 1, 1]);
+        assert_eq!((streamed.sides, full.sides), ([3, 3], [3, 3]));
+        let kept: Vec<JointDiff> = full.joints.iter().filter(|j| keep(j)).cloned().collect();
+        assert_eq!(streamed.joints, kept);
+        let all = compare_rows(&old, &mut rows(&old), &mut rows(&new), &tol, 1e-6, &|_| {
+            true
+        });
+        assert_eq!(all.unwrap(), full);
+        let backwards = report(vec![joint(1, 20.0), joint(2, 10.0)]);
+        match compare_rows(
+            &old,
+            &mut rows(&old),
+            &mut rows(&backwards),
+            &tol,
+            1e-6,
+            &keep,
+        ) {
+            Err(Stopped::Unsorted(u)) => assert_eq!((u.side, u.s), (1, [10.0, 20.0])),
+            other => panic!("{other:?}"),
         }
     }
 

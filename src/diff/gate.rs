@@ -92,7 +92,8 @@ pub fn failures(
     out
 }
 
-fn over_limits<'a>(
+/// The jump limits `joint` of `report` exceeds.
+pub fn over_limits<'a>(
     joint: &'a JointRow,
     report: &'a Report,
     max_jump: &'a [Option<f64>; QUANTITY_COUNT],

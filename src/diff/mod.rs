@@ -32,7 +32,7 @@ pub use crate::columns::joints::column_name;
 pub use crate::columns::{JointRow, Side};
 use std::path::PathBuf;
 
-pub use compare::{compare, Change, Comparison, JointDiff, JointStatus, Tolerances};
+pub use compare::{compare, compare_rows, Change, Comparison, JointDiff, JointStatus, Tolerances};
 pub use gate::{failures, FailOn, Failure, Reason};
 
 /// Number of quantities in a report (SPEC section 4): the length of the
@@ -193,6 +193,70 @@ impl Diff {
 /// Errors (exit 2) when the reports have different column sets, or an
 /// option names a quantity the reports have no columns for.
 pub fn diff(old: &Report, new: &Report, options: &Options) -> Result<Diff, Error> {
+    check_options(old, new, options)?;
+    let comparison = compare(old, new, &options.tolerances, options.s_tol);
+    outcome(old, new, comparison, options)
+}
+
+/// The diff of the files `old` and `new` ([`read::open_report_of`]), read
+/// side by side and merged in one pass: memory holds the joints that
+/// changed or fail (every joint with `every_joint`, for JSON), not the
+/// reports. Where a report's joints are not in increasing s, both are read
+/// whole and sorted, and the note says so.
+pub fn diff_files(
+    old: &std::path::Path,
+    new: &std::path::Path,
+    alignment: Option<&str>,
+    options: &Options,
+    every_joint: bool,
+) -> Result<(Diff, Option<String>), Error> {
+    let (old_report, mut old_rows) = read::open_report_of(old, alignment)?;
+    let (new_report, mut new_rows) = read::open_report_of(new, alignment)?;
+    check_options(&old_report, &new_report, options)?;
+    let keep = |j: &JointDiff| {
+        every_joint
+            || j.status() != JointStatus::Unchanged
+            || j.new.as_ref().is_some_and(|n| {
+                gate::over_limits(n, &new_report, &options.max_jump)
+                    .next()
+                    .is_some()
+            })
+    };
+    let compared = compare::compare_rows(
+        &old_report,
+        &mut || old_rows.next_row(),
+        &mut || new_rows.next_row(),
+        &options.tolerances,
+        options.s_tol,
+        &keep,
+    );
+    let unsorted = match compared {
+        Ok(comparison) => {
+            return Ok((
+                outcome(&old_report, &new_report, comparison, options)?,
+                None,
+            ))
+        }
+        Err(compare::Stopped::Error(e)) => return Err(e),
+        Err(compare::Stopped::Unsorted(u)) => u,
+    };
+    let sorted = |path: &std::path::Path| -> Result<Report, Error> {
+        let (mut report, rows) = read::open_report_of(path, alignment)?;
+        report.joints = rows.sorted(path)?;
+        Ok(report)
+    };
+    let (old_report, new_report) = (sorted(old)?, sorted(new)?);
+    let note = format!(
+        "{}: the joints are not in increasing s (s = {} m after s = {} m): both reports were read whole and sorted by s",
+        crate::input::file::display_name([old, new][unsorted.side]),
+        crate::number::format_f64(unsorted.s[0]),
+        crate::number::format_f64(unsorted.s[1]),
+    );
+    Ok((diff(&old_report, &new_report, options)?, Some(note)))
+}
+
+/// The column and option checks of [`diff`].
+fn check_options(old: &Report, new: &Report, options: &Options) -> Result<(), Error> {
     check_same_columns(old, new)?;
     for q in Q::ALL {
         let named = options.tolerances.per_quantity[q.index()].is_some()
@@ -205,7 +269,16 @@ pub fn diff(old: &Report, new: &Report, options: &Options) -> Result<Diff, Error
             )));
         }
     }
-    let comparison = compare(old, new, &options.tolerances, options.s_tol);
+    Ok(())
+}
+
+/// The outcome of `comparison`: its failures and the rails compared.
+fn outcome(
+    old: &Report,
+    new: &Report,
+    comparison: Comparison,
+    options: &Options,
+) -> Result<Diff, Error> {
     let failures = failures(&comparison, new, options.fail_on, &options.max_jump);
     let rails = match options.rails || options.max_rail_kink.is_some() {
         true => Some(rails_change(old, new, options)?),

@@ -50,6 +50,154 @@ pub fn read_report_of(path: &Path, alignment: Option<&str>) -> Result<Report, Er
     }
 }
 
+/// The joints of a report as they are read, one at a time.
+pub enum Rows {
+    /// A joints CSV file, read line by line.
+    Csv(Box<JointsReader<std::io::BufReader<std::fs::File>>>),
+    /// Joints read whole (MCAP records, a report from standard input).
+    Held(std::vec::IntoIter<JointRow>),
+    /// The joints of a track built in memory, made one by one.
+    Track {
+        /// The track.
+        track: Box<Track>,
+        /// The next joint's segment.
+        next: usize,
+    },
+}
+
+impl Rows {
+    /// The next joint, `None` after the last.
+    pub fn next_row(&mut self) -> Result<Option<JointRow>, Error> {
+        match self {
+            Rows::Csv(reader) => reader.next_row(),
+            Rows::Held(rows) => Ok(rows.next()),
+            Rows::Track { track, next } => {
+                let row = crate::report::joint(track, *next).map(|j| j.row());
+                *next += 1;
+                Ok(row)
+            }
+        }
+    }
+
+    /// Every joint left, in order of s, with the line each came from (0
+    /// where the joints are not a CSV file's); a repeated s is an error.
+    pub fn sorted(mut self, path: &Path) -> Result<Vec<JointRow>, Error> {
+        let mut rows = Vec::new();
+        while let Some(row) = self.next_row()? {
+            let line = match &self {
+                Rows::Csv(reader) => reader.line(),
+                _ => 0,
+            };
+            rows.push((row, line));
+        }
+        rows.sort_by(|a, b| a.0.s.total_cmp(&b.0.s));
+        if let Some(w) = rows.windows(2).find(|w| w[0].0.s == w[1].0.s) {
+            let (first, second) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
+            return Err(InputError::new(
+                path,
+                second,
+                0,
+                format!(
+                    "s = {} m is the joint of line {first} too: expected each joint once",
+                    crate::number::format_f64(w[0].0.s)
+                ),
+            )
+            .into());
+        }
+        Ok(rows.into_iter().map(|(row, _)| row).collect())
+    }
+}
+
+/// [`read_report_of`] without reading the joints: the report (its joints
+/// empty) and its joints to read one by one. A joints CSV file is read
+/// line by line, in any order of s; a track input is built and its
+/// joints made as they are read.
+pub fn open_report_of(path: &Path, alignment: Option<&str>) -> Result<(Report, Rows), Error> {
+    let track_input = |alignment, kind| -> Result<(Report, Rows), Error> {
+        let input = read_track_named(path, &SettingsOverride::default(), alignment)?;
+        let track = Track::new(&input.alignment);
+        drop(input);
+        let report = Report {
+            path: path.to_path_buf(),
+            kind,
+            header_line: 0,
+            quantities: [true; QUANTITY_COUNT],
+            joints: Vec::new(),
+            worst_rail_kink: Some(
+                crate::rails::worst_kink(&track, &crate::rails::Canting::of(&track))
+                    .map(|(j, _)| RailKink::of(&j)),
+            ),
+        };
+        let track = Box::new(track);
+        Ok((report, Rows::Track { track, next: 1 }))
+    };
+    match extension(path).as_deref() {
+        Some("toml") => return track_input(None, SourceKind::TrackToml),
+        Some("ifc" | "xml" | "landxml") => {
+            return track_input(alignment, SourceKind::AlignmentFile)
+        }
+        Some("mcap") => {}
+        _ => match first_header(path) {
+            Some(Header::Joints) => {
+                let reader = JointsReader::open(path)?.in_any_order();
+                let report = Report {
+                    path: path.to_path_buf(),
+                    kind: SourceKind::JointsCsv,
+                    header_line: reader.header_line(),
+                    quantities: reader.quantities(),
+                    joints: Vec::new(),
+                    worst_rail_kink: None,
+                };
+                return Ok((report, Rows::Csv(Box::new(reader))));
+            }
+            Some(Header::Table) => return track_input(None, SourceKind::TrackCsv),
+            None => {}
+        },
+    }
+    let mut report = read_report_of(path, alignment)?;
+    let rows = std::mem::take(&mut report.joints);
+    Ok((report, Rows::Held(rows.into_iter())))
+}
+
+/// What a CSV file's first data line says it is, where it is plain.
+enum Header {
+    /// A joints report, to read line by line.
+    Joints,
+    /// A segment table, to build.
+    Table,
+}
+
+/// What the first data line of `path`, a regular file, says it is; `None`
+/// for anything else (standard input, a node file, an unreadable first
+/// line), which is read whole, with the messages of [`read_report`].
+fn first_header(path: &Path) -> Option<Header> {
+    use std::io::{BufRead, Read};
+    if crate::input::file::is_stdin(path) || !path.is_file() {
+        return None;
+    }
+    let file = std::fs::File::open(path).ok()?;
+    let mut reader = std::io::BufReader::new(file).take(1 << 20);
+    let mut line = String::new();
+    let mut number = 0;
+    while reader.read_line(&mut line).is_ok_and(|n| n > 0) {
+        number += 1;
+        let text = line.strip_prefix('\u{feff}').unwrap_or(&line).trim();
+        if !text.is_empty() && !text.starts_with('#') {
+            let names = fields(text);
+            return match () {
+                _ if is_node_header(&names) => None,
+                _ if names.iter().any(|n| is_joints_column(n)) => Some(Header::Joints),
+                _ if Layout::from_header(path, number, names.iter().copied()).is_ok() => {
+                    Some(Header::Table)
+                }
+                _ => None,
+            };
+        }
+        line.clear();
+    }
+    None
+}
+
 fn extension(path: &Path) -> Option<String> {
     path.extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())

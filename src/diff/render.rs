@@ -124,19 +124,7 @@ const HEADER: [&str; 8] = [
 
 /// What was compared, per side: the path, and what it is with its joint count.
 fn sources(diff: &Diff) -> [(String, String); 2] {
-    let count = |old: bool| {
-        diff.comparison
-            .joints
-            .iter()
-            .filter(|j| {
-                if old {
-                    j.old.is_some()
-                } else {
-                    j.new.is_some()
-                }
-            })
-            .count()
-    };
+    let count = |old: bool| diff.comparison.sides[usize::from(!old)];
     let describe = |(path, kind): &(std::path::PathBuf, super::SourceKind), n: usize| {
         (
             path.display().to_string(),
@@ -187,7 +175,7 @@ fn settings(diff: &Diff) -> String {
 fn counts(diff: &Diff) -> String {
     let c = &diff.comparison;
     if c.is_unchanged() {
-        let n = c.joints.len();
+        let n = c.total();
         return format!(
             "no changes: {n} joint{} matched, every value within tolerance",
             plural(n)

@@ -419,6 +419,9 @@ pub struct JointsReader<R> {
     layout: JointsLayout,
     header_line: u64,
     previous: Option<(f64, u64)>,
+    /// Whether a joint may come before the previous one in s (not at it):
+    /// `diff` sorts such a report itself.
+    any_order: bool,
 }
 
 impl JointsReader<io::BufReader<std::fs::File>> {
@@ -481,7 +484,20 @@ impl<R: BufRead> JointsReader<R> {
             layout,
             header_line: line,
             previous: None,
+            any_order: false,
         })
+    }
+
+    /// The reader, taking joints in any order of s (each s once only next
+    /// to its neighbours: a repeated s is still an error).
+    pub fn in_any_order(mut self) -> Self {
+        self.any_order = true;
+        self
+    }
+
+    /// The 1-based line of the last row read.
+    pub fn line(&self) -> u64 {
+        self.line
     }
 
     /// The 1-based line of the header.
@@ -588,7 +604,7 @@ impl<R: BufRead> JointsReader<R> {
             None => None,
         };
         if let Some((prev, prev_line)) = self.previous {
-            if s <= prev {
+            if s == prev || (s < prev && !self.any_order) {
                 return Err(at(
                     c_s,
                     format!(

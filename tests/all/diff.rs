@@ -400,3 +400,87 @@ fn mcap_reports_diff_like_their_csv_reports() {
         .code(2)
         .stderr(predicate::str::contains("not a readable MCAP file"));
 }
+
+/// A generated main line's report, and the same report edited (a value
+/// changed, a joint removed): the new report as written and with its
+/// joints shuffled, each named `new.joints.csv` in its own folder.
+fn sorted_and_shuffled(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    let table = trackprep::synthetic::to_csv(&trackprep::synthetic::main_line(30_000.0, 5));
+    let table = util::write(dir, "line.csv", &table);
+    trackprep()
+        .args(["build", path(&table), "--quiet", "--out", path(dir)])
+        .assert()
+        .success();
+    let old = dir.join("line.joints.csv");
+    let text = util::read(&old);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    assert!(lines.len() > 40, "{} joints", lines.len() - 1);
+    let mut fields: Vec<String> = lines[10].split(',').map(str::to_string).collect();
+    fields[5] = format!("{}", fields[5].parse::<f64>().unwrap() + 1e-3);
+    lines[10] = fields.join(",");
+    lines.remove(20);
+    let (sorted, shuffled) = (dir.join("sorted"), dir.join("shuffled"));
+    std::fs::create_dir_all(&sorted).unwrap();
+    std::fs::create_dir_all(&shuffled).unwrap();
+    let sorted = util::write(&sorted, "new.joints.csv", &(lines.join("\n") + "\n"));
+    // Reversed in blocks of three: out of order, but every joint once.
+    let mut rows: Vec<String> = lines[1..].to_vec();
+    rows.reverse();
+    for block in rows.chunks_mut(3) {
+        block.reverse();
+    }
+    let text = std::iter::once(lines[0].clone())
+        .chain(rows)
+        .collect::<Vec<_>>()
+        .join("\n");
+    let shuffled = util::write(&shuffled, "new.joints.csv", &(text + "\n"));
+    (old, sorted, shuffled)
+}
+
+#[test]
+fn reports_out_of_order_are_sorted_with_a_note_and_compare_as_the_merge_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let (old, sorted, shuffled) = sorted_and_shuffled(dir.path());
+    for format in ["text", "markdown", "json"] {
+        let run = |new: &Path| {
+            let out = util::trackprep_process()
+                .current_dir(new.parent().unwrap())
+                .args(["diff", path(&old), "new.joints.csv", "--format", format])
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(1), "{}", util::stderr(&out));
+            let stderr = util::stderr(&out);
+            (String::from_utf8(out.stdout).unwrap(), stderr)
+        };
+        let (merged, quiet) = run(&sorted);
+        let (indexed, note) = run(&shuffled);
+        assert_eq!(merged, indexed, "{format}");
+        assert!(merged.contains("removed"), "{merged}");
+        assert_eq!(quiet, "", "{format}");
+        assert!(
+            note.starts_with("trackprep: note: new.joints.csv: the joints are not in increasing s")
+                && note.contains("both reports were read whole and sorted by s"),
+            "{note}"
+        );
+    }
+    // A report against the table it was built from: the file read line by
+    // line, the track's joints made one by one.
+    diff(path(&old), path(&dir.path().join("line.csv")), &[])
+        .code(0)
+        .stdout(predicate::str::contains("no changes"));
+}
+
+#[test]
+fn a_joint_twice_in_a_report_out_of_order_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let (old, _, shuffled) = sorted_and_shuffled(dir.path());
+    // The first joint again at the end, away from its neighbours.
+    let mut text = util::read(&shuffled);
+    let first = text.lines().nth(1).unwrap().to_string();
+    text.push_str(&first);
+    text.push('\n');
+    let twice = util::write(dir.path(), "twice.joints.csv", &text);
+    diff(path(&old), path(&twice), &[])
+        .code(2)
+        .stderr(predicate::str::contains("expected each joint once"));
+}
