@@ -876,7 +876,7 @@ fn joint_rules(
     trackers: &mut [Tracker],
 ) {
     let segments = track.segments();
-    for joint in crate::report::joints(track) {
+    for joint in crate::report::joints_of(track) {
         let left_seg = &segments[joint.index - 1];
         let right_seg = &segments[joint.index];
         let station = right_seg.station_start;
@@ -998,13 +998,15 @@ fn informative(track: &Track, rules: &[Rule]) -> Vec<Informative> {
         Quantity::TorsionJump,
         Quantity::BalanceSpeed,
     ];
-    let joints = crate::report::joints(track);
-    wanted
+    let wanted: Vec<Quantity> = wanted
         .into_iter()
         .filter(|q| !rules.iter().any(|r| r.quantity == *q))
-        .map(|q| {
-            let mut worst: Option<Worst> = None;
-            for j in &joints {
+        .collect();
+    // One pass over the joints, made one at a time, for every quantity.
+    let mut worsts: Vec<Option<Worst>> = vec![None; wanted.len()];
+    for j in crate::report::joints_of(track) {
+        for (&q, worst) in wanted.iter().zip(&mut worsts) {
+            {
                 let value = match q {
                     Quantity::FrenetBankJump => {
                         Some((j.right.phi_frenet - j.left.phi_frenet).abs())
@@ -1026,14 +1028,18 @@ fn informative(track: &Track, rules: &[Rule]) -> Vec<Informative> {
                     }
                 });
                 if better {
-                    worst = Some(Worst {
+                    *worst = Some(Worst {
                         value,
                         at: j.station,
                         range: (j.station, j.station),
                     });
                 }
             }
-            Informative { quantity: q, worst }
-        })
+        }
+    }
+    wanted
+        .into_iter()
+        .zip(worsts)
+        .map(|(quantity, worst)| Informative { quantity, worst })
         .collect()
 }
