@@ -637,6 +637,98 @@ mod tests {
         assert!("x".parse::<JointLimit>().is_err());
     }
 
+    /// The summary as it was made before it was made joint by joint: every
+    /// row held, each cause's joints sorted by severity.
+    fn reference_summary(joints: &[JointRow], limit: JointLimit) -> String {
+        let mut text = String::new();
+        if joints.is_empty() {
+            text.push_str("(no joints: the table has a single segment)\n");
+            return text;
+        }
+        match limit {
+            JointLimit::Worst(n) if joints.len() > n => {
+                let mut causes: Vec<String> = joints.iter().map(cause).collect();
+                causes.sort();
+                causes.dedup();
+                // Joints that change the plan or the cant first: they are what transitions are for.
+                causes.sort_by_key(|c| (!c.contains("horizontal"), !c.contains("cant"), c.clone()));
+                for c in causes {
+                    let mut group: Vec<&JointRow> =
+                        joints.iter().filter(|j| cause(j) == c).collect();
+                    let count = group.len();
+                    group.sort_by(|a, b| {
+                        severity(b)
+                            .partial_cmp(&severity(a))
+                            .unwrap_or(std::cmp::Ordering::Equal)
+                    });
+                    group.truncate(n);
+                    group.sort_by(|a, b| a.s.total_cmp(&b.s));
+                    let shown = match group.len() {
+                        k if k == count => format!("{count} {}", plural(count, "joint", "joints")),
+                        k => format!(
+                            "{count} joints, the {k} worst by |Δφ_frenet|, |Δτ_frenet|, |Δv_track|"
+                        ),
+                    };
+                    text.push_str(&format!("{c} changes: {shown}\n"));
+                    text.push_str(&table(&group));
+                    text.push('\n');
+                }
+                text.push_str(&format!(
+                    "{} joints in all; every one: --summary-joints all, or the joints file\n",
+                    joints.len()
+                ));
+            }
+            _ => text.push_str(&table(&joints.iter().collect::<Vec<_>>())),
+        }
+        let flips = joints.iter().filter(|j| frenet_turns_vertical(j)).count();
+        if flips > 0 {
+            text.push_str(&format!(
+                "note: {flips} {} a tangent on both sides where C_V changes (a vertical curve \
+                 on straight track): φ_frenet jumps by π/2 there because the Frenet frame turns \
+                 vertical (SPEC section 2), not because of the horizontal geometry\n",
+                plural(flips, "joint has", "joints have"),
+            ));
+        }
+        text
+    }
+
+    #[test]
+    fn the_summary_made_joint_by_joint_is_the_one_of_all_rows() {
+        // Curvatures and grades from short lists: many joints of equal
+        // severity, where the first ones must be kept.
+        let mut csv = String::from("s,curvature,superelevation,theta\n");
+        for i in 0..90 {
+            let c = [0.0, 0.001, 0.002, 0.001, 0.0, -0.003][i % 6];
+            let theta = [0.0, 0.0, 0.01, 0.01, -0.004][i % 5];
+            csv.push_str(&format!("{},{c},{},{theta}\n", 40 * i, c * 50.0));
+        }
+        let j = rows(&csv);
+        assert!(j.len() > 80);
+        for limit in [
+            JointLimit::Worst(0),
+            JointLimit::Worst(1),
+            JointLimit::Worst(3),
+            JointLimit::Worst(12),
+            JointLimit::Worst(200),
+            JointLimit::All,
+        ] {
+            assert_eq!(
+                summary(&j, limit),
+                reference_summary(&j, limit),
+                "{limit:?}"
+            );
+        }
+        let mut s = JointSummary::new(JointLimit::Worst(3));
+        for row in &j {
+            s.push(row);
+        }
+        assert_eq!(s.count(), j.len());
+        assert_eq!(
+            s.worst(Q::PhiFrenet),
+            crate::convert::worst_joint(&j, Q::PhiFrenet)
+        );
+    }
+
     #[test]
     fn convert_worst_frenet_joint_is_not_a_vertical_curve_on_straight_track() {
         let j = rows(GRADE_THEN_CURVE);
