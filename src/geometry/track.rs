@@ -40,30 +40,23 @@ impl Track {
             alignment.cant(),
         );
         let points = alignment.breakpoints();
-        let cants: Vec<Cant> = c
-            .iter()
-            .map(|e| {
-                Cant::new(
-                    e,
-                    settings.bank_interpolation,
-                    settings.bank_formula,
-                    settings.cant_base,
-                )
-            })
-            .collect();
+        // Each element's law is made where a segment needs it, not held for
+        // every element beside the segments (200,000 elements: 50 MB).
+        let cant = |i: usize| {
+            Cant::new(
+                &c[i],
+                settings.bank_interpolation,
+                settings.bank_formula,
+                settings.cant_base,
+            )
+        };
         // e/B at a station, as (right-hand, left-hand) limits, for the Viennese bend.
         let cant_ratio = |station: f64| {
-            let ratio = |i: usize| cants[i].cant(station) / settings.cant_base;
+            let ratio = |i: usize| cant(i).cant(station) / settings.cant_base;
             let right = c.partition_point(|e| e.end <= station).min(c.len() - 1);
             let left = c.partition_point(|e| e.end < station).min(c.len() - 1);
             (ratio(right), ratio(left))
         };
-        let horizontals: Vec<Horizontal> =
-            h.iter().map(|e| Horizontal::new(e, cant_ratio)).collect();
-        let verticals: Vec<Vertical> = v
-            .iter()
-            .map(|e| Vertical::new(e, settings.stationing))
-            .collect();
         let mut segments: Vec<Segment> = Vec::with_capacity(points.len() - 1);
         let mut psi = settings.heading;
         let mut position = Vector3::from(settings.origin);
@@ -78,9 +71,9 @@ impl Track {
             let segment = Segment::new(
                 index,
                 [a, b],
-                horizontals[covering(h, a, b)],
-                verticals[covering(v, a, b)],
-                cants[covering(c, a, b)],
+                Horizontal::new(&h[covering(h, a, b)], cant_ratio),
+                Vertical::new(&v[covering(v, a, b)], settings.stationing),
+                cant(covering(c, a, b)),
                 settings.stationing,
                 s,
                 psi,
