@@ -88,7 +88,8 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, crate::Error> {
     let input_path = args.input.as_deref().expect("required by clap");
     let profile = profile::load(&args.profile)?;
     let overrides = args.settings.overrides();
-    let input = crate::input::read_track_named(input_path, &overrides, args.alignment.as_deref())?;
+    let mut input =
+        crate::input::read_track_named(input_path, &overrides, args.alignment.as_deref())?;
     let speed = match args.speed.as_deref() {
         Some(text) => match super::speed::parse(text, SpeedUnit::KmH) {
             Ok(v) => {
@@ -132,6 +133,8 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, crate::Error> {
             }
         },
     };
+    // The alignment holds all the track needs: the rows go first.
+    input.rows = Vec::new();
     let track = input.track();
     let (first, last) = track.stations();
     speed

@@ -114,7 +114,9 @@ impl Rows {
 /// joints made as they are read.
 pub fn open_report_of(path: &Path, alignment: Option<&str>) -> Result<(Report, Rows), Error> {
     let track_input = |alignment, kind| -> Result<(Report, Rows), Error> {
-        let input = read_track_named(path, &SettingsOverride::default(), alignment)?;
+        let mut input = read_track_named(path, &SettingsOverride::default(), alignment)?;
+        // The alignment holds all the track needs: the rows go first.
+        input.rows = Vec::new();
         let track = Track::new(&input.alignment);
         drop(input);
         let report = Report {
