@@ -6,7 +6,7 @@
 //! `foxglove.PosesInFrame` JSON Schemas, which the file ships.
 
 use super::FRAME_ID;
-use crate::geometry::{quaternion, Track};
+use crate::geometry::quaternion;
 use crate::mesh::Node;
 use crate::number::format_f64;
 use crate::report::JointRow;
@@ -127,9 +127,10 @@ struct Text {
 /// An empty list of a primitive trackprep does not draw.
 type None0 = [u8; 0];
 
-/// `foxglove.SceneEntity`.
+/// `foxglove.SceneEntity`; the joints' spheres and labels are made as
+/// they are serialized ([`JointMarks`]).
 #[derive(Serialize)]
-struct Entity {
+struct Entity<S = Vec<Sphere>, T = Vec<Text>> {
     timestamp: Time,
     frame_id: &'static str,
     id: &'static str,
@@ -138,16 +139,16 @@ struct Entity {
     metadata: None0,
     arrows: None0,
     cubes: None0,
-    spheres: Vec<Sphere>,
+    spheres: S,
     cylinders: None0,
     lines: Vec<Line>,
     triangles: None0,
-    texts: Vec<Text>,
+    texts: T,
     models: None0,
 }
 
-impl Entity {
-    fn new(id: &'static str, t0: u64) -> Entity {
+impl<S: Default, T: Default> Entity<S, T> {
+    fn new(id: &'static str, t0: u64) -> Entity<S, T> {
         Entity {
             timestamp: Time::from_ns(t0),
             frame_id: FRAME_ID,
@@ -157,11 +158,11 @@ impl Entity {
             metadata: [],
             arrows: [],
             cubes: [],
-            spheres: Vec::new(),
+            spheres: S::default(),
             cylinders: [],
             lines: Vec::new(),
             triangles: [],
-            texts: Vec::new(),
+            texts: T::default(),
             models: [],
         }
     }
@@ -169,9 +170,108 @@ impl Entity {
 
 /// `foxglove.SceneUpdate`.
 #[derive(Serialize)]
-pub struct SceneUpdate {
+pub struct SceneUpdate<'a> {
     deletions: None0,
-    entities: Vec<Entity>,
+    entities: Entities<'a>,
+}
+
+/// The scene's entities: the centerline, the joints, then the rails.
+struct Entities<'a> {
+    centerline: Entity,
+    joints: Entity<JointMarks<'a, Sphere>, JointMarks<'a, Text>>,
+    rails: Vec<Entity>,
+}
+
+impl Serialize for Entities<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = serializer.serialize_seq(Some(2 + self.rails.len()))?;
+        seq.serialize_element(&self.centerline)?;
+        seq.serialize_element(&self.joints)?;
+        for rail in &self.rails {
+            seq.serialize_element(rail)?;
+        }
+        seq.end()
+    }
+}
+
+/// A sphere (`P` = [`Sphere`]) or a label ([`Text`]) at every joint, made
+/// from the joints as the list is serialized: the scene of a million joints
+/// holds no list of them.
+struct JointMarks<'a, P> {
+    marks: Option<(crate::build::JointSource<'a>, f64)>,
+    kind: std::marker::PhantomData<P>,
+}
+
+impl<P> Default for JointMarks<'_, P> {
+    fn default() -> Self {
+        JointMarks {
+            marks: None,
+            kind: std::marker::PhantomData,
+        }
+    }
+}
+
+impl<P: Serialize + JointMark> Serialize for JointMarks<'_, P> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self.marks {
+            None => serializer.collect_seq(std::iter::empty::<P>()),
+            Some((joints, size)) => {
+                let track = joints.track();
+                serializer.collect_seq(joints.all().map(|j| {
+                    let p: [f64; 3] = track.segments()[j.index].position_start.into();
+                    P::at(&j, p, size)
+                }))
+            }
+        }
+    }
+}
+
+/// A mark of a joint at its position `p`, of the scene's `size`.
+trait JointMark {
+    fn at(j: &JointRow, p: [f64; 3], size: f64) -> Self;
+}
+
+impl JointMark for Sphere {
+    fn at(_: &JointRow, p: [f64; 3], size: f64) -> Sphere {
+        Sphere {
+            pose: Pose::at(p),
+            size: [size; 3].into(),
+            color: Color {
+                r: 1.0,
+                g: 0.3,
+                b: 0.2,
+                a: 0.9,
+            },
+        }
+    }
+}
+
+impl JointMark for Text {
+    fn at(j: &JointRow, p: [f64; 3], size: f64) -> Text {
+        let jump = j
+            .jump(crate::columns::Q::PhiFrenet)
+            .map_or("—".to_string(), |v| format!("{v:+.4}"));
+        Text {
+            pose: Pose::at([p[0], p[1], p[2] + size]),
+            billboard: true,
+            font_size: 14.0,
+            scale_invariant: true,
+            color: Color {
+                r: 1.0,
+                g: 1.0,
+                b: 1.0,
+                a: 1.0,
+            },
+            text: format!(
+                "joint {} s={} m {}→{} Δφ_frenet={jump} rad",
+                j.index,
+                format_f64(j.s),
+                j.left_kind.name(),
+                j.right_kind.name()
+            ),
+        }
+    }
 }
 
 /// `foxglove.PosesInFrame`.
@@ -199,13 +299,13 @@ fn strip(points: Vec<Vec3>, color: Color) -> Line {
 /// The centerline through `line` (thinned nodes) as a line strip, each
 /// joint as a labelled sphere, and with `rails` both rails (as the build
 /// places them) as line strips through the same nodes (SPEC section 7).
-pub fn scene(
-    track: &Track,
-    joints: impl Iterator<Item = JointRow>,
+pub fn scene<'a>(
+    joints: &crate::build::JointSource<'a>,
     line: &[Node],
     t0: u64,
     rails: Option<&crate::rails::Canting>,
-) -> SceneUpdate {
+) -> SceneUpdate<'a> {
+    let track = joints.track();
     let mut centerline = Entity::new("centerline", t0);
     let blue = Color {
         r: 0.2,
@@ -217,7 +317,7 @@ pub fn scene(
         line.iter().map(|n| n.position.into()).collect(),
         blue,
     ));
-    let mut entities = vec![centerline];
+    let mut entities = Vec::new();
     if let Some(canting) = rails {
         let points: Vec<[crate::rails::RailPoint; 2]> = line
             .iter()
@@ -241,46 +341,16 @@ pub fn scene(
         }
     }
     let size = (track.length() / 200.0).clamp(0.5, 50.0);
-    let mut markers = Entity::new("joints", t0);
-    for j in joints {
-        let p: [f64; 3] = track.segments()[j.index].position_start.into();
-        markers.spheres.push(Sphere {
-            pose: Pose::at(p),
-            size: [size; 3].into(),
-            color: Color {
-                r: 1.0,
-                g: 0.3,
-                b: 0.2,
-                a: 0.9,
-            },
-        });
-        let jump = j
-            .jump(crate::columns::Q::PhiFrenet)
-            .map_or("—".to_string(), |v| format!("{v:+.4}"));
-        markers.texts.push(Text {
-            pose: Pose::at([p[0], p[1], p[2] + size]),
-            billboard: true,
-            font_size: 14.0,
-            scale_invariant: true,
-            color: Color {
-                r: 1.0,
-                g: 1.0,
-                b: 1.0,
-                a: 1.0,
-            },
-            text: format!(
-                "joint {} s={} m {}→{} Δφ_frenet={jump} rad",
-                j.index,
-                format_f64(j.s),
-                j.left_kind.name(),
-                j.right_kind.name()
-            ),
-        });
-    }
-    entities.insert(1, markers);
+    let mut markers: Entity<JointMarks<Sphere>, JointMarks<Text>> = Entity::new("joints", t0);
+    markers.spheres.marks = Some((*joints, size));
+    markers.texts.marks = Some((*joints, size));
     SceneUpdate {
         deletions: [],
-        entities,
+        entities: Entities {
+            centerline,
+            joints: markers,
+            rails: entities,
+        },
     }
 }
 

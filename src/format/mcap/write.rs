@@ -233,7 +233,7 @@ pub fn write_mcap(
     let t0 = 0;
     let mut builder = ChunkBuilder::default();
     let line = sample(thinned(mesh.len(), MAX_LINE_POINTS));
-    let scene = super::scene::scene(mesh.track(), joints.all(), &line, t0, options.rails);
+    let scene = super::scene::scene(joints, &line, t0, options.rails);
     builder.message(scene_ch, 0, t0, json_into(&scene));
     drop(scene);
     let poses = sample(thinned(mesh.len(), MAX_POSES));
