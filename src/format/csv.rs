@@ -164,6 +164,14 @@ pub fn joint_values(joints: &[JointRow], column: JointColumn) -> JointValues {
 
 /// Writes the discontinuity report.
 pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<WriteStats> {
+    write_joint_rows(joints.iter().copied(), out)
+}
+
+/// [`write_joints`] from the rows as they come (they need not all be held).
+pub fn write_joint_rows(
+    joints: impl Iterator<Item = JointRow>,
+    out: &mut dyn Write,
+) -> io::Result<WriteStats> {
     // Written in pieces of about 1 MB: a report of a million joints is 700 MB of text.
     const PIECE: usize = 1 << 20;
     let header = joint_header();
@@ -171,8 +179,10 @@ pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<Writ
     text.extend_from_slice(header.as_bytes());
     text.push(b'\n');
     let mut bytes = 0u64;
+    let mut rows = 0;
     for j in joints {
-        push_joint_row(&mut text, j);
+        push_joint_row(&mut text, &j);
+        rows += 1;
         if text.len() >= PIECE {
             out.write_all(&text)?;
             bytes += text.len() as u64;
@@ -181,10 +191,7 @@ pub fn write_joints(joints: &[JointRow], out: &mut dyn Write) -> io::Result<Writ
     }
     out.write_all(&text)?;
     bytes += text.len() as u64;
-    Ok(WriteStats {
-        rows: joints.len(),
-        bytes,
-    })
+    Ok(WriteStats { rows, bytes })
 }
 
 /// What a CSV file written by trackprep is, by its header.
@@ -412,6 +419,9 @@ pub struct JointsReader<R> {
     layout: JointsLayout,
     header_line: u64,
     previous: Option<(f64, u64)>,
+    /// Whether a joint may come before the previous one in s (not at it):
+    /// `diff` sorts such a report itself.
+    any_order: bool,
 }
 
 impl JointsReader<io::BufReader<std::fs::File>> {
@@ -474,7 +484,20 @@ impl<R: BufRead> JointsReader<R> {
             layout,
             header_line: line,
             previous: None,
+            any_order: false,
         })
+    }
+
+    /// The reader, taking joints in any order of s (each s once only next
+    /// to its neighbours: a repeated s is still an error).
+    pub fn in_any_order(mut self) -> Self {
+        self.any_order = true;
+        self
+    }
+
+    /// The 1-based line of the last row read.
+    pub fn line(&self) -> u64 {
+        self.line
     }
 
     /// The 1-based line of the header.
@@ -581,7 +604,7 @@ impl<R: BufRead> JointsReader<R> {
             None => None,
         };
         if let Some((prev, prev_line)) = self.previous {
-            if s <= prev {
+            if s == prev || (s < prev && !self.any_order) {
                 return Err(at(
                     c_s,
                     format!(

@@ -435,7 +435,21 @@ pub fn write_nodes(
 
 /// Writes the joints report to `out` as one row group.
 pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Result<WriteStats> {
-    let columns = joint_columns(joints);
+    write_joint_rows(joints.iter().copied(), out)
+}
+
+/// Joints fed to the column writers at a time: a multiple of the writers'
+/// batch of 1024 values, so that their pages and statistics are those of
+/// one call with every value.
+const JOINT_BATCH: usize = 4096;
+
+/// [`write_joints`] from the rows as they come: every column's writer is
+/// open at once and fed [`JOINT_BATCH`] joints at a time, so memory holds
+/// the columns' compressed pages (the row group's bytes), not the rows.
+pub fn write_joint_rows(
+    joints: impl Iterator<Item = JointRow>,
+    out: &mut (dyn Write + Send),
+) -> io::Result<WriteStats> {
     let fields = joint_fields();
     let mut metadata = vec![KeyValue::new(
         "trackprep.file".to_string(),
@@ -467,42 +481,104 @@ pub fn write_joints(joints: &[JointRow], out: &mut (dyn Write + Send)) -> io::Re
         ));
     }
     let mut writer = file_writer(out, Table::Joints.name(), fields.clone(), metadata)?;
-    let (schema, props) = (writer.schema_descr(), writer.properties());
-    let encoded: Vec<_> = columns
-        .iter()
-        .zip(&fields)
-        .enumerate()
-        .map(|(i, ((_, values), field))| {
-            let optional = is_optional(field);
-            encode_column(schema.column(i), props, |col| match values {
-                JointValues::Index(v) => {
-                    let v: Vec<i64> = v.iter().map(|&i| i as i64).collect();
-                    get_typed_column_writer_mut::<Int64Type>(col)
-                        .write_batch(&v, None, None)
-                        .map(|_| ())
-                }
-                JointValues::Number(v) => {
-                    write_doubles(get_typed_column_writer_mut(col), v, optional)
-                }
-                JointValues::Text(v) => {
-                    let present: Vec<ByteArray> = v
-                        .iter()
-                        .flatten()
-                        .map(|t| ByteArray::from(t.as_str()))
-                        .collect();
-                    let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
-                    get_typed_column_writer_mut::<ByteArrayType>(col)
-                        .write_batch(&present, optional.then_some(&levels[..]), None)
-                        .map(|_| ())
-                }
-            })
-        })
-        .collect();
+    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); fields.len()];
+    let mut columns = open_columns(&writer, &mut outs);
+    let optional: Vec<bool> = fields.iter().map(|f| is_optional(f)).collect();
+    let (mut rows, mut batch) = (0, Vec::with_capacity(JOINT_BATCH));
+    let mut joints = joints.peekable();
+    while joints.peek().is_some() {
+        batch.clear();
+        batch.extend(joints.by_ref().take(JOINT_BATCH));
+        rows += batch.len();
+        for ((col, (_, values)), &optional) in
+            columns.iter_mut().zip(joint_columns(&batch)).zip(&optional)
+        {
+            write_joint_values(col, &values, optional).map_err(io_error)?;
+        }
+    }
+    let encoded = encoded_columns(close_columns(columns)?, outs);
     let crcs = vec![append_row_group(&mut writer, encoded)?];
     Ok(WriteStats {
-        rows: joints.len(),
+        rows,
         bytes: finish(writer, &crcs)?,
     })
+}
+
+/// A writer for each of `writer`'s columns, all open at once, each writing
+/// its pages into its own `outs` entry: a row group fed batch by batch
+/// (batches of a multiple of 1024 rows give the pages of one call).
+fn open_columns<'a>(
+    writer: &SerializedFileWriter<&mut (dyn Write + Send)>,
+    outs: &'a mut [Vec<u8>],
+) -> Vec<ColumnWriter<'a>> {
+    let (schema, props) = (writer.schema_descr(), writer.properties());
+    outs.iter_mut()
+        .enumerate()
+        .map(|(i, out)| {
+            get_column_writer(
+                schema.column(i),
+                props.clone(),
+                Box::new(CrcPageWriter {
+                    out,
+                    scratch: Vec::new(),
+                }),
+            )
+        })
+        .collect()
+}
+
+/// Closes the writers of [`open_columns`].
+fn close_columns(columns: Vec<ColumnWriter<'_>>) -> io::Result<Vec<ColumnCloseResult>> {
+    columns
+        .into_iter()
+        .map(|col| col.close().map_err(io_error))
+        .collect()
+}
+
+/// The closed columns with their bytes, for [`append_row_group`].
+fn encoded_columns(
+    closed: Vec<ColumnCloseResult>,
+    outs: Vec<Vec<u8>>,
+) -> Vec<Result<EncodedColumn, ParquetError>> {
+    closed
+        .into_iter()
+        .zip(outs)
+        .map(|(close, out)| {
+            Ok(EncodedColumn {
+                crc: crc32fast::hash(&out),
+                bytes: Bytes::from(out),
+                close,
+            })
+        })
+        .collect()
+}
+
+/// Writes one joints column's values to its column writer.
+fn write_joint_values(
+    col: &mut ColumnWriter<'_>,
+    values: &JointValues,
+    optional: bool,
+) -> Result<(), ParquetError> {
+    match values {
+        JointValues::Index(v) => {
+            let v: Vec<i64> = v.iter().map(|&i| i as i64).collect();
+            get_typed_column_writer_mut::<Int64Type>(col)
+                .write_batch(&v, None, None)
+                .map(|_| ())
+        }
+        JointValues::Number(v) => write_doubles(get_typed_column_writer_mut(col), v, optional),
+        JointValues::Text(v) => {
+            let present: Vec<ByteArray> = v
+                .iter()
+                .flatten()
+                .map(|t| ByteArray::from(t.as_str()))
+                .collect();
+            let levels: Vec<i16> = v.iter().map(|t| i16::from(t.is_some())).collect();
+            get_typed_column_writer_mut::<ByteArrayType>(col)
+                .write_batch(&present, optional.then_some(&levels[..]), None)
+                .map(|_| ())
+        }
+    }
 }
 
 /// The tables trackprep writes as Parquet.
@@ -602,29 +678,32 @@ pub fn write_rail_joints(
     out: &mut (dyn Write + Send),
 ) -> io::Result<WriteStats> {
     use crate::columns::rails::RAIL_JOINT_COLUMNS;
-    let joints: Vec<_> = crate::rails::rail_joints(track, canting).collect();
     let metadata = rail_metadata(
         Table::RailJoints,
         crate::columns::rails::joint_column_info(),
     );
     let mut writer = file_writer(out, Table::RailJoints.name(), rail_joint_fields(), metadata)?;
-    let (schema, props) = (writer.schema_descr(), writer.properties());
-    let mut encoded = Vec::with_capacity(RAIL_JOINT_COLUMNS.len() + 1);
-    let index: Vec<i64> = joints.iter().map(|j| j.index as i64).collect();
-    encoded.push(encode_column(schema.column(0), props, |col| {
-        get_typed_column_writer_mut::<Int64Type>(col)
+    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); RAIL_JOINT_COLUMNS.len() + 1];
+    let mut columns = open_columns(&writer, &mut outs);
+    let (mut rows, mut batch) = (0, Vec::with_capacity(JOINT_BATCH));
+    let mut joints = crate::rails::rail_joints(track, canting).peekable();
+    while joints.peek().is_some() {
+        batch.clear();
+        batch.extend(joints.by_ref().take(JOINT_BATCH));
+        rows += batch.len();
+        let index: Vec<i64> = batch.iter().map(|j| j.index as i64).collect();
+        get_typed_column_writer_mut::<Int64Type>(&mut columns[0])
             .write_batch(&index, None, None)
-            .map(|_| ())
-    }));
-    for (i, c) in RAIL_JOINT_COLUMNS.iter().enumerate() {
-        let values: Vec<f64> = joints.iter().map(|j| (c.value)(j)).collect();
-        encoded.push(encode_column(schema.column(i + 1), props, |col| {
-            write_doubles(get_typed_column_writer_mut(col), &values, false)
-        }));
+            .map_err(io_error)?;
+        for (col, c) in columns[1..].iter_mut().zip(&RAIL_JOINT_COLUMNS) {
+            let values: Vec<f64> = batch.iter().map(|j| (c.value)(j)).collect();
+            write_doubles(get_typed_column_writer_mut(col), &values, false).map_err(io_error)?;
+        }
     }
+    let encoded = encoded_columns(close_columns(columns)?, outs);
     let crcs = vec![append_row_group(&mut writer, encoded)?];
     Ok(WriteStats {
-        rows: joints.len(),
+        rows,
         bytes: finish(writer, &crcs)?,
     })
 }
