@@ -10,38 +10,10 @@
 
 use std::path::Path;
 use std::process::Command;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 mod common;
 use common::*;
-
-/// A child process's wall time and peak resident set [MiB].
-struct Run {
-    time: Duration,
-    peak_rss_mib: f64,
-}
-
-/// Runs `cmd` to completion, with its own peak RSS (wait4's rusage of that child alone).
-// wait4 reaps the child, which clippy does not see.
-#[allow(clippy::zombie_processes)]
-fn run_child(cmd: &mut Command) -> Run {
-    let start = Instant::now();
-    let child = cmd.spawn().expect("start the command");
-    let mut status = 0;
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: wait4 writes only into the status and rusage we pass, for our own child.
-    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
-    let time = start.elapsed();
-    assert_eq!(pid, child.id() as libc::pid_t, "wait4");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{cmd:?} failed"
-    );
-    Run {
-        time,
-        peak_rss_mib: usage.ru_maxrss as f64 / 1024.0,
-    }
-}
 
 /// The 1-minute load average, as /proc/loadavg gives it.
 fn load() -> String {
