@@ -10,7 +10,8 @@
 //! the edge wavelength ([`EDGE`]); adjacent bands add up to one (D1 + D2 +
 //! D3 of a level is the series band-passed to 3–150 m). The standard
 //! deviation of a section is then that of the filtered samples in it, about
-//! their mean.
+//! their mean. A measured series longer than a block is filtered block by
+//! block with margins ([`stream`]).
 //!
 //! **Twist** at station s over a base l: (c(s) − c(s − l))/l, with c the
 //! total cross level: the design's B·sin φ_t (= e where φ_t = asin(e/B))

@@ -271,10 +271,7 @@ fn build<'py>(
     );
     let built: Result<Built, Error> = py.detach(move || {
         use trackprep::irregularities::measured::{parse, read, Layout};
-        let layout = match &irregularities_layout {
-            Some(l) => Layout::load(l)?,
-            None => Layout::default(),
-        };
+        let layout = Layout::load_or_default(irregularities_layout.as_deref())?;
         let measured = match (irregularities, irregularities_text) {
             (_, Some(text)) => Some(parse(
                 Path::new("irregularities DataFrame"),

@@ -70,7 +70,6 @@ pub(super) fn rules(
         if !q.is_surface() || (q.needs_irregularities() && series.is_none()) {
             continue;
         }
-        let mut runs = Runs::new(rule.window.filter(|_| q == Quantity::Warp));
         if let Some((vertical, band)) = q.sd_band() {
             let series = series.expect("needs irregularities");
             sd_rule(track, series, rule, speed, vertical, band, tracker);
@@ -116,6 +115,11 @@ pub(super) fn rules(
             }
             _ => continue,
         };
+        // A warp's window reaches past the sample it starts at.
+        let reach = match q {
+            Quantity::Warp => rule.window.unwrap_or(0.0),
+            _ => 0.0,
+        };
         for (i, &x) in xs.iter().enumerate() {
             let value = match applies_at(track, rule, speed, x) {
                 true => values(i),
@@ -124,59 +128,41 @@ pub(super) fn rules(
             match value {
                 Some(v) => {
                     tracker.see(rule, v, x, (x, x));
-                    runs.sample(x, v, breaks(rule, v), tracker);
+                    match breaks(rule, v) {
+                        true => extend(tracker, x, x + reach, v),
+                        false => tracker.close(f64::NEG_INFINITY),
+                    }
                 }
                 None => {
                     tracker.last = f64::NAN;
-                    runs.gap(tracker);
+                    tracker.close(f64::NEG_INFINITY);
                 }
             }
         }
-        runs.gap(tracker);
+        tracker.close(f64::NEG_INFINITY);
         merge(rule, &mut tracker.violations);
     }
 }
 
-/// The stretches of consecutive breaking samples, as violations.
-struct Runs {
-    /// A warp's window, which the stretch's end reaches past its last sample.
-    reach: Option<f64>,
-    open: Option<Violation>,
-}
-
-impl Runs {
-    fn new(reach: Option<f64>) -> Self {
-        Runs { reach, open: None }
-    }
-
-    fn sample(&mut self, x: f64, v: f64, bad: bool, tracker: &mut Tracker) {
-        if !bad {
-            return self.gap(tracker);
-        }
-        let end = x + self.reach.unwrap_or(0.0);
-        match self.open.as_mut() {
-            Some(o) => {
-                o.s_end = end;
-                // Every surface rule is an upper bound.
-                if v > o.value {
-                    o.value = v;
-                    o.at = x;
-                }
-            }
-            None => {
-                self.open = Some(Violation {
-                    s_start: x,
-                    s_end: end,
-                    value: v,
-                    at: x,
-                })
+/// A breaking sample at `x` with value `v`: the tracker's open stretch
+/// extended to `end` (its worst value kept; every surface rule is an upper
+/// bound), or a stretch opened.
+fn extend(tracker: &mut Tracker, x: f64, end: f64, v: f64) {
+    match tracker.open.as_mut() {
+        Some(o) => {
+            o.s_end = end;
+            if v > o.value {
+                o.value = v;
+                o.at = x;
             }
         }
-    }
-
-    fn gap(&mut self, tracker: &mut Tracker) {
-        if let Some(v) = self.open.take() {
-            tracker.violations.push(v);
+        None => {
+            tracker.open = Some(Violation {
+                s_start: x,
+                s_end: end,
+                value: v,
+                at: x,
+            })
         }
     }
 }

@@ -93,17 +93,16 @@ pub fn run(args: &BuildArgs) -> Result<ExitCode, crate::Error> {
         bar.set_length(p.total);
         bar.set_position(p.done);
     };
-    let measured = match &args.irregularities {
-        Some(path) => {
-            use crate::irregularities::measured::{read, Layout};
-            let layout = match &args.irregularities_layout {
-                Some(l) => Layout::load(l)?,
-                None => Layout::default(),
-            };
-            Some(read(path, &layout)?)
-        }
-        None => None,
-    };
+    let measured = args
+        .irregularities
+        .as_deref()
+        .map(|path| {
+            crate::irregularities::measured::read_with_layout(
+                path,
+                args.irregularities_layout.as_deref(),
+            )
+        })
+        .transpose()?;
     let mut build = Build::new(&args.input)
         .irregularities(measured)
         .overrides(overrides)

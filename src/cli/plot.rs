@@ -101,17 +101,16 @@ pub fn default_dir(input: &Path, name: &str) -> PathBuf {
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
     let rails = args.only.contains(&FigureId::Rails);
-    let measured = match &args.irregularities {
-        Some(path) => {
-            use crate::irregularities::measured::{read, Layout};
-            let layout = match &args.irregularities_layout {
-                Some(l) => Layout::load(l)?,
-                None => Layout::default(),
-            };
-            Some(read(path, &layout)?)
-        }
-        None => None,
-    };
+    let measured = args
+        .irregularities
+        .as_deref()
+        .map(|path| {
+            crate::irregularities::measured::read_with_layout(
+                path,
+                args.irregularities_layout.as_deref(),
+            )
+        })
+        .transpose()?;
     let spectrum = match &args.spectrum {
         Some(name) => Some(crate::irregularities::spectrum::Spectrum::resolve(name)?),
         None => None,

@@ -10,7 +10,8 @@ use std::process::ExitCode;
 #[command(after_help = "\
 Writes <out>/<name>.quality.csv, one row per section: each rail's standard deviation of level \
 and alignment in the EN 13848 bands D1 (3–25 m), D2 (25–70 m), D3 (70–150 m level, 70–200 m \
-alignment), zero-phase band-passed over the whole series; the largest twist over the base \
+alignment), zero-phase band-passed (a series longer than 131,072 samples in blocks with 4 km \
+margins, read in parts: any length in bounded memory); the largest twist over the base \
 (design cant plus irregularity); the gauge deviation's range. And <out>/<name>.versines.csv: \
 each rail's plan mid-chord offset on 10 m and 20 m chords. SI units (m, m/m). \
 See docs/irregularities.md.
@@ -54,15 +55,10 @@ pub(crate) fn read_series(
     layout: Option<&std::path::Path>,
     track: &crate::geometry::Track,
 ) -> Result<Option<crate::irregularities::measured::Measured>, crate::Error> {
-    use crate::irregularities::measured::{read, Layout};
     let Some(path) = irregularities else {
         return Ok(None);
     };
-    let layout = match layout {
-        Some(l) => Layout::load(l)?,
-        None => Layout::default(),
-    };
-    let measured = read(path, &layout)?;
+    let measured = crate::irregularities::measured::read_with_layout(path, layout)?;
     let (start, end) = track.stations();
     measured.check_covers(start, end)?;
     Ok(Some(measured))
@@ -89,10 +85,7 @@ pub fn run(args: &QualityArgs) -> Result<ExitCode, crate::Error> {
     };
     // A measured series is read a part at a time, twice: checked whole
     // first, then processed block by block (quality::stream).
-    let layout = match &args.irregularities_layout {
-        Some(l) => Layout::load(l)?,
-        None => Layout::default(),
-    };
+    let layout = Layout::load_or_default(args.irregularities_layout.as_deref())?;
     let scan = match &args.irregularities {
         Some(path) => {
             let scan = crate::quality::stream::scan(path, &layout)?;

@@ -127,6 +127,15 @@ impl Layout {
         Layout::parse(path, &text)
     }
 
+    /// The layout of the TOML file at `path` where one is given
+    /// (`--irregularities-layout`), else trackprep's own columns.
+    pub fn load_or_default(path: Option<&Path>) -> Result<Layout, Error> {
+        match path {
+            Some(path) => Layout::load(path),
+            None => Ok(Layout::default()),
+        }
+    }
+
     /// [`Layout::load`] of `text` read from `path`; errors name its line and column.
     pub fn parse(path: &Path, text: &str) -> Result<Layout, Error> {
         let file: LayoutFile = toml::from_str(text).map_err(|e| {
@@ -223,6 +232,11 @@ pub struct Measured {
     pub lines: (u64, u64),
     /// The station column (1-based field).
     pub station_column: u64,
+}
+
+/// [`read`] with the layout file `layout`, or trackprep's own columns without one.
+pub fn read_with_layout(path: &Path, layout: Option<&Path>) -> Result<Measured, Error> {
+    read(path, &Layout::load_or_default(layout)?)
 }
 
 /// Reads the measured series at `path` with `layout`.
@@ -568,39 +582,58 @@ impl Measured {
     /// the track, saying which part is missing.
     pub fn check_covers(&self, start: f64, end: f64) -> Result<(), Error> {
         let s = &self.series.station;
-        let (first, last) = (s[0], s[s.len() - 1]);
-        let tol = 1e-6 * start.abs().max(end.abs()).max(1.0);
-        let f = crate::number::format_f64;
-        if first > start + tol {
-            return Err(InputError::new(
-                &self.path,
-                self.lines.0,
-                self.station_column,
-                format!(
-                    "the series starts at station {} m, after the track's start at {} m: the track's first {} m are not covered",
-                    f(first),
-                    f(start),
-                    f(first - start)
-                ),
-            )
-            .into());
-        }
-        if last < end - tol {
-            return Err(InputError::new(
-                &self.path,
-                self.lines.1,
-                self.station_column,
-                format!(
-                    "the series ends at station {} m, before the track's end at {} m: the track's last {} m are not covered",
-                    f(last),
-                    f(end),
-                    f(end - last)
-                ),
-            )
-            .into());
-        }
-        Ok(())
+        check_covers(
+            &self.path,
+            (s[0], s[s.len() - 1]),
+            self.lines,
+            self.station_column,
+            (start, end),
+        )
     }
+}
+
+/// Refuses a series of the file at `path`, whose samples run from station
+/// `stations.0` (at line `lines.0`) to `stations.1` (line `lines.1`) in
+/// column `column`, that does not cover the track's stations `track`.
+pub fn check_covers(
+    path: &Path,
+    stations: (f64, f64),
+    lines: (u64, u64),
+    column: u64,
+    track: (f64, f64),
+) -> Result<(), Error> {
+    let ((first, last), (start, end)) = (stations, track);
+    let tol = 1e-6 * start.abs().max(end.abs()).max(1.0);
+    let f = crate::number::format_f64;
+    if first > start + tol {
+        return Err(InputError::new(
+            path,
+            lines.0,
+            column,
+            format!(
+                "the series starts at station {} m, after the track's start at {} m: the track's first {} m are not covered",
+                f(first),
+                f(start),
+                f(first - start)
+            ),
+        )
+        .into());
+    }
+    if last < end - tol {
+        return Err(InputError::new(
+            path,
+            lines.1,
+            column,
+            format!(
+                "the series ends at station {} m, before the track's end at {} m: the track's last {} m are not covered",
+                f(last),
+                f(end),
+                f(end - last)
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 #[cfg(test)]

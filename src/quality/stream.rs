@@ -19,7 +19,7 @@ use super::{band_pass, sd, twist, versines_at, QualityRow, VersineRow};
 use crate::columns::irregularities::{Irr, WaveBand};
 use crate::error::{Error, InputError};
 use crate::geometry::Track;
-use crate::irregularities::measured::{Layout, Measured, Parts};
+use crate::irregularities::measured::{Layout, Parts};
 use crate::irregularities::{Grid, Series};
 use rayon::prelude::*;
 use std::path::Path;
@@ -67,17 +67,13 @@ impl Scan {
 
     /// Refuses a series that does not cover the track's stations [start, end].
     pub fn check_covers(&self, start: f64, end: f64) -> Result<(), Error> {
-        // The same test and messages as a whole read's.
-        let ends = Measured {
-            path: self.path.clone(),
-            series: Series::from_rails(
-                vec![self.stations.0, self.stations.1],
-                std::array::from_fn(|_| vec![0.0; 2]),
-            ),
-            lines: self.lines,
-            station_column: self.station_column,
-        };
-        ends.check_covers(start, end)
+        crate::irregularities::measured::check_covers(
+            &self.path,
+            self.stations,
+            self.lines,
+            self.station_column,
+            (start, end),
+        )
     }
 }
 
